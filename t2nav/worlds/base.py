@@ -1,0 +1,95 @@
+"""The one environment interface both worlds implement.
+
+Frames
+------
+World positions are 3-D ``[x, y, z]`` in metres with **y up** (habitat-sim and MiniWorld
+agree on this); the ground plane is x-z. The agent never sees world coordinates: its
+``pose`` is GPS + compass in the *episode frame*: origin at the start position, x along
+the start heading, y to the agent's left, theta counter-clockwise in radians, 0 at start.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+
+class Action(IntEnum):
+    """Discrete actions, numbered as in habitat-lab."""
+
+    STOP = 0
+    MOVE_FORWARD = 1
+    TURN_LEFT = 2
+    TURN_RIGHT = 3
+
+
+@dataclass
+class GoalImage:
+    """The goal of an instance-image-navigation episode.
+
+    Attributes
+    ----------
+    rgb : (H, W, 3) uint8
+    depth : (H, W) float32, metres (for the oracle detector only)
+    instance_ids : (H, W) int32, 0 = nothing (for the oracle detector only)
+    hfov_deg : float
+    """
+
+    rgb: np.ndarray
+    depth: np.ndarray
+    instance_ids: np.ndarray
+    hfov_deg: float
+
+
+@dataclass
+class Observation:
+    """One step's sensor readings.
+
+    Attributes
+    ----------
+    rgb : (H, W, 3) uint8
+    depth : (H, W) float32, metric depth along the optical axis in metres (0 = no return)
+    instance_ids : (H, W) int32, world object id per pixel, 0 = nothing. Only the oracle
+        detector reads it; the agent receives per-frame masks, never these ids.
+    pose : (3,) float64, (x, y, theta) GPS + compass in the episode frame (m, m, rad)
+    goal : GoalImage
+    collided : bool, the last action was blocked
+    step : int, actions taken so far in this episode
+    """
+
+    rgb: np.ndarray
+    depth: np.ndarray
+    instance_ids: np.ndarray
+    pose: np.ndarray
+    goal: GoalImage
+    collided: bool = False
+    step: int = 0
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+@runtime_checkable
+class World(Protocol):
+    """What the agent, the runner and the metrics need from a simulator backend."""
+
+    def reset(self, episode: Any) -> Observation:
+        """Start ``episode`` (an :class:`t2nav.worlds.episodes.Episode`)."""
+
+    def step(self, action: int) -> Observation:
+        """Apply one :class:`Action`."""
+
+    @property
+    def episode_over(self) -> bool:
+        """True after STOP or when the step budget is spent."""
+
+    def agent_position(self) -> np.ndarray:
+        """World position (3,) of the agent in metres (for metrics only)."""
+
+    def geodesic_distance_to_goal(self, position: np.ndarray | None = None) -> float:
+        """Geodesic distance in metres from ``position`` (default: the agent) to the
+        nearest view point of the episode's goal; ``inf`` if unreachable."""
+
+    def close(self) -> None:
+        """Release the renderer."""
