@@ -1,0 +1,35 @@
+"""TeRM: temporal scene-graph memory (paper section 4.2). Introduced in notebook 01.
+
+- :mod:`t2nav.memory.snapshot`: scene-graph snapshots from arrays (:func:`make_snapshot`).
+- :mod:`t2nav.memory.similarity`: ``sim`` and the temporal edge weight, vectorised.
+- :mod:`t2nav.memory.temporal`: :class:`TemporalGraphMemory`, the sliding window with
+  temporal edges, tracks, velocity, prediction, retrieval and instance consistency.
+- :mod:`t2nav.memory.plot`: figures for notebook 01.
+- :mod:`t2nav.memory.config`: :class:`TeRMConfig` and the reasons for the defaults the paper
+  leaves unset (alpha, sigma_p, lam, tau).
+"""
+
+from __future__ import annotations
+
+from t2nav.memory.config import ASSIGNMENTS, TeRMConfig
+from t2nav.memory.similarity import (
+    feature_distances,
+    link_radius,
+    similarity,
+    temporal_edge_weight,
+)
+from t2nav.memory.snapshot import make_snapshot, node_table, snapshot_arrays
+from t2nav.memory.temporal import TemporalGraphMemory
+
+__all__ = [
+    "ASSIGNMENTS",
+    "TeRMConfig",
+    "TemporalGraphMemory",
+    "feature_distances",
+    "link_radius",
+    "make_snapshot",
+    "node_table",
+    "similarity",
+    "snapshot_arrays",
+    "temporal_edge_weight",
+]

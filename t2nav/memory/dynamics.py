@@ -1,0 +1,135 @@
+"""Velocity, prediction, retrieval and instance consistency over the window.
+
+The mixin :class:`TrackDynamics` is the part of :class:`t2nav.memory.TemporalGraphMemory`
+that turns stored tracks into the paper's outputs (section 4.2, "Velocity Estimations"):
+
+- ``velocity``: ``(p^t - p^(t-1)) / dt`` along a track. The paper prints
+  ``p^t - p^(t-1) / dt``; the parentheses are missing (an erratum), since as printed only the
+  older position is divided by dt.
+- ``predict(k)``: ``p + k * v`` for the newest snapshot's nodes; no velocity, no motion.
+- ``retrieve``: every ``(t, p)`` of a label in a time window.
+- ``consistency``: the decayed accumulated evidence of a track, ``sum gamma^age * w``.
+
+Introduced in notebook 01.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["TrackDynamics"]
+
+
+class TrackDynamics:
+    """Mixin of :class:`t2nav.memory.TemporalGraphMemory`: motion, retrieval, consistency."""
+
+    def velocity(self, track, span: int = 1) -> np.ndarray | None:
+        """Velocity ``(p^t - p^{t-span}) / (t - t_{-span})`` of a track, or None if seen once.
+
+        The paper prints ``p^t - p^{t-1} / dt`` (missing parentheses, an erratum); ``span = 1``
+        is the intended formula. Units: metres per unit of ``t``.
+
+        Returns
+        -------
+        (3,) float64 array or None.
+        """
+        span = self._check_span(span)
+        obs = self._track(track)
+        if len(obs) < 2:
+            return None
+        first = self._window[0].seq
+        (q1, i1), (q0, i0) = obs[-1], obs[-1 - min(span, len(obs) - 1)]
+        s1, s0 = self._window[q1 - first], self._window[q0 - first]
+        return (s1.pos[i1] - s0.pos[i0]) / (s1.t - s0.t)
+
+    @staticmethod
+    def _check_span(span) -> int:
+        if isinstance(span, bool) or not isinstance(span, (int, np.integer)) or span < 1:
+            raise ValueError(f"span must be an integer >= 1, got {span!r}")
+        return int(span)
+
+    def velocities(self, span: int = 1) -> np.ndarray:
+        """(N, 3) velocities of the newest snapshot's nodes (NaN rows: no velocity), m per t."""
+        span = self._check_span(span)
+        cur = self._newest()
+        n = len(cur.nodes)
+        back_p = np.full((n, 3), np.nan)
+        back_t = np.full(n, np.nan)
+        j = np.arange(n)
+        snap = cur
+        for k in range(1, min(span, len(self._window) - 1) + 1):
+            older = self._window[-1 - k]
+            j = np.where(j >= 0, snap.prev[np.maximum(j, 0)], -1) if n else j
+            ok = j >= 0
+            if not ok.any():
+                break
+            back_p[ok] = older.pos[j[ok]]
+            back_t[ok] = older.t
+            snap = older
+        return (cur.pos - back_p) / (cur.t - back_t)[:, None]
+
+    def predict(self, k: float, span: int = 1) -> np.ndarray:
+        """Positions ``p + k * v`` of the newest snapshot's nodes after ``k`` time units.
+
+        Nodes without a velocity (tracks seen once) stay where they are.
+
+        Returns
+        -------
+        (N, 3) float64 array, metres, in the newest snapshot's node order.
+        """
+        if not (isinstance(k, (int, float, np.integer, np.floating)) and k >= 0):
+            raise ValueError(f"k must be a number >= 0, got {k!r}")
+        v = np.nan_to_num(self.velocities(span), nan=0.0)
+        return self._newest().pos + float(k) * v
+
+    def retrieve(self, label, t_min=None, t_max=None) -> list[tuple[float, np.ndarray]]:
+        """All ``(t, p)`` observations of ``label`` with ``t_min <= t <= t_max``, oldest first.
+
+        ``p`` is a (3,) float64 copy in metres; None bounds are open.
+        """
+        lo = -math.inf if t_min is None else float(t_min)
+        hi = math.inf if t_max is None else float(t_max)
+        if lo > hi:
+            raise ValueError(f"t_min must be <= t_max, got t_min={t_min!r}, t_max={t_max!r}")
+        out = []
+        for s in self._window:
+            if lo <= s.t <= hi and len(s.nodes):
+                for i in np.flatnonzero(s.labels == label):
+                    out.append((s.t, s.pos[i].copy()))
+        return out
+
+    def consistency(self, track, normalize: bool = False) -> float:
+        """Decayed accumulated evidence ``sum gamma^age * w`` of a track's edges in the window.
+
+        ``normalize=True`` divides by the value of a track matched in every snapshot of the
+        window with identical appearance, giving a number in [0, 1].
+        """
+        obs = self._track(track)
+        newest, first = self._window[-1].seq, self._window[0].seq
+        total = 0.0
+        for q, i in obs:
+            total += self.gamma ** (newest - q) * self._window[q - first].link_w[i]
+        return total / self._max_consistency() if normalize else total
+
+    def _max_consistency(self) -> float:
+        n = len(self._window)
+        if n < 2:
+            return math.inf
+        return float(np.sum(self.gamma ** np.arange(1, n)))
+
+    def current_consistency(self, normalize: bool = False) -> np.ndarray:
+        """(N,) :meth:`consistency` of the track of each node of the newest snapshot."""
+        cur = self._newest()
+        n = len(cur.nodes)
+        total = cur.link_w.copy()
+        j, snap = np.arange(n), cur
+        for k in range(1, len(self._window)):
+            j = np.where(j >= 0, snap.prev[np.maximum(j, 0)], -1) if n else j
+            ok = j >= 0
+            if not ok.any():
+                break
+            snap = self._window[-1 - k]
+            total[ok] += self.gamma**k * snap.link_w[j[ok]]
+        return total / self._max_consistency() if normalize else total
