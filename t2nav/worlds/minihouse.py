@@ -1,0 +1,401 @@
+"""The embedded backend: instance-image navigation in MiniWorld houses.
+
+:class:`MiniHouseWorld` implements :class:`t2nav.worlds.base.World` on
+:class:`~t2nav.worlds.scene.SceneSpec` houses and habitat-format
+:class:`~t2nav.worlds.episodes.Episode` s. Rendering (RGB, metric depth, exact instance
+ids from one frame) is in :mod:`t2nav.worlds._miniworld_render`; it runs headless on Mesa
+EGL (pyglet's headless mode is switched on before MiniWorld is imported; no X server).
+
+Conventions and choices
+-----------------------
+- Frame: habitat's. Positions [x, y, z] m, y up, floor at y = 0; the agent's heading ``yaw``
+  is a rotation about +y and it looks along ``(-sin yaw, 0, -cos yaw)``, so ``yaw = 0`` looks
+  along -z and ``turn_left`` adds ``turn_angle_deg``. Quaternions [x, y, z, w] convert with
+  :func:`t2nav.worlds.episodes.yaw_to_quaternion` / ``quaternion_to_yaw``. MiniWorld's own
+  ``Agent.dir`` (looking along ``(cos dir, 0, -sin dir)``) would be ``dir = yaw + pi / 2``
+  (:func:`miniworld_dir`); we place the camera ourselves, so it is never used.
+- Camera: at the agent position plus ``camera_height_m`` (0.88 m), no pitch; vertical FOV
+  ``WorldConfig.vfov_deg`` from the 79 deg HFOV and the aspect ratio, so
+  ``WorldConfig.intrinsics()`` is the pinhole matrix of every frame.
+- Depth: metres along the optical axis (z-buffer linearised), clipped to
+  ``[depth_min_m, depth_max_m]`` as habitat's depth sensor does; 0 where nothing was hit.
+- Motion: deterministic, no noise. ``move_forward`` moves ``forward_step_m`` along the
+  heading unless the agent disk (``agent_radius_m``) would touch a wall or a floor-standing
+  object footprint (:meth:`SceneSpec.collides`, the same geometry as the free-space map).
+  The path is checked, not only its end (no tunnelling through walls between rooms).
+  When blocked, the agent advances to the first contact (to 1/512 of the step)
+  and, with ``allow_sliding``, slides by whichever axis-aligned component of the rest of
+  the move gets farther (walls are axis-aligned), like habitat-sim's sliding. ``collided`` is True
+  whenever the full move was not made. Turns never collide.
+- Episode end: STOP, or ``max_steps`` actions. Stepping after the end raises RuntimeError.
+- Goals: an episode's :class:`~t2nav.worlds.episodes.InstanceImageGoal` comes from the
+  ``dataset`` (a :class:`~t2nav.worlds.episodes.Dataset` or a goals mapping) given to the
+  constructor or to :meth:`reset`; failing that, from the shipped split whose content file
+  holds the scene (``{episodes_root}/*/content/<scene>.json.gz``). The goal image is
+  rendered from ``image_goals[goal_image_id]`` (camera position, rotation, hfov, size).
+- Geodesic distance: :class:`t2nav.worlds.geodesic.GeodesicMap` on
+  ``SceneSpec.free_space(geodesic_cell_m, agent_radius_m)``, to the goal's view points; one
+  field per goal, cached.
+- Scenes are loaded from ``{scenes_dir}/<scene basename>.json`` (default
+  ``DATA_DIR / "scenes"``) or registered in memory with :meth:`add_scene`; the renderers of
+  the last ``max_cached_scenes`` scenes are kept.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import math
+from collections import OrderedDict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from t2nav.worlds.base import Action, GoalImage, Observation
+from t2nav.worlds.config import WorldConfig
+from t2nav.worlds.scene import SceneSpec, load_scene
+
+__all__ = ["MiniHouseWorld", "miniworld_dir", "wrap_angle"]  # and lazy MiniHouseGymEnv
+
+
+def wrap_angle(a: float) -> float:
+    """``a`` (rad) wrapped to (-pi, pi]."""
+    a = math.fmod(float(a) + math.pi, 2.0 * math.pi)
+    if a <= 0.0:
+        a += 2.0 * math.pi
+    return a - math.pi
+
+
+def miniworld_dir(yaw_rad: float) -> float:
+    """MiniWorld's ``Agent.dir`` (rad) for a habitat heading ``yaw_rad``: ``yaw + pi / 2``."""
+    return wrap_angle(float(yaw_rad) + 0.5 * math.pi)
+
+
+def _heading(yaw: float) -> np.ndarray:
+    return np.array([-math.sin(yaw), -math.cos(yaw)])  # (x, z)
+
+
+class _SceneState:
+    def __init__(self, spec: SceneSpec) -> None:
+        from t2nav.worlds._miniworld_render import SceneRenderer
+
+        self.spec = spec
+        self.renderer = SceneRenderer(spec)
+        self.geodesic = None
+        self.fields: dict[str, np.ndarray] = {}
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+class MiniHouseWorld:
+    """A :class:`~t2nav.worlds.base.World` in embedded MiniWorld houses.
+
+    Parameters
+    ----------
+    config : WorldConfig (sensor, motion, step budget).
+    scenes_dir : folder of ``<scene>.json`` specs; default ``DATA_DIR / "scenes"``.
+    dataset : optional :class:`~t2nav.worlds.episodes.Dataset` (or mapping goal key ->
+        InstanceImageGoal) supplying the episodes' goals.
+    episodes_root : folder of split folders searched for goals when ``dataset`` lacks one;
+        default the shipped ``DATA_DIR / "episodes/instance_imagenav"``.
+    max_cached_scenes : renderers kept alive.
+
+    Introduced in notebook 04.
+    """
+
+    def __init__(
+        self,
+        config: WorldConfig | None = None,
+        scenes_dir: str | Path | None = None,
+        dataset: Any = None,
+        episodes_root: str | Path | None = None,
+        max_cached_scenes: int = 4,
+    ) -> None:
+        self.config = config if config is not None else WorldConfig()
+        self.scenes_dir = scenes_dir
+        self.episodes_root = episodes_root
+        self._goals: dict = {}
+        if dataset is not None:
+            self._goals.update(getattr(dataset, "goals", dataset))
+        self._specs: dict[str, SceneSpec] = {}
+        self._states: OrderedDict[str, _SceneState] = OrderedDict()
+        self.max_cached_scenes = int(max_cached_scenes)
+        self._state: _SceneState | None = None
+        self.episode = None
+        self.goal = None
+        self._goal_image: GoalImage | None = None
+        self._pos = np.zeros(2)
+        self._floor_y = 0.0
+        self._yaw = 0.0
+        self._start = (np.zeros(2), 0.0)
+        self._steps = 0
+        self._over = True
+        self._collided = False
+
+    # --- scenes ----------------------------------------------------------------------------
+    def add_scene(self, spec: SceneSpec) -> None:
+        """Register an in-memory scene (used instead of ``scenes_dir`` for its id)."""
+        from t2nav.worlds.episodes import scene_basename
+
+        key = scene_basename(spec.scene_id)
+        old = self._states.pop(key, None)
+        if old is not None:
+            old.close()
+        self._specs[key] = spec
+
+    def load_scene(self, scene_id: str) -> SceneSpec:
+        """The spec of ``scene_id`` (registered, else read from ``scenes_dir``)."""
+        from t2nav.worlds.episodes import scene_basename
+
+        key = scene_basename(scene_id)
+        if key not in self._specs:
+            self._specs[key] = load_scene(key, self.scenes_dir)
+        return self._specs[key]
+
+    def _scene_state(self, scene_id: str) -> _SceneState:
+        from t2nav.worlds.episodes import scene_basename
+
+        key = scene_basename(scene_id)
+        if key in self._states:
+            self._states.move_to_end(key)
+            return self._states[key]
+        st = _SceneState(self.load_scene(key))
+        self._states[key] = st
+        for old_key in list(self._states):  # evict the oldest, never the current episode's
+            if len(self._states) <= max(1, self.max_cached_scenes):
+                break
+            if self._states[old_key] is not self._state and old_key != key:
+                self._states.pop(old_key).close()
+        return st
+
+    @property
+    def scene(self) -> SceneSpec:
+        """Spec of the current episode's scene."""
+        if self._state is None:
+            raise RuntimeError("no scene loaded: call reset(episode) first")
+        return self._state.spec
+
+    # --- goals -----------------------------------------------------------------------------
+    def _find_goal(self, episode) -> Any:
+        key = episode.goal_key
+        if key in self._goals:
+            return self._goals[key]
+        from t2nav.worlds.episodes import EPISODES_SUBDIR, check_goal, scene_basename
+
+        if self.episodes_root is None:
+            from t2nav.paths import DATA_DIR
+
+            root = Path(DATA_DIR) / EPISODES_SUBDIR
+        else:
+            root = Path(self.episodes_root)
+        scene = scene_basename(episode.scene_id)
+        for path in sorted(root.glob(f"*/content/{scene}.json.gz")):
+            with gzip.open(path, "rt", encoding="utf-8") as fh:
+                raw = json.load(fh).get("goals", {})
+            if key in raw:
+                self._goals[key] = check_goal(raw[key], path, key)
+                return self._goals[key]
+        raise ValueError(
+            f"episode {episode.episode_id!r}: goal {key!r} not in the dataset given to "
+            f"MiniHouseWorld nor in {root}/*/content/{scene}.json.gz"
+        )
+
+    # --- World interface -------------------------------------------------------------------
+    def reset(self, episode, dataset: Any = None) -> Observation:
+        """Start ``episode``; ``dataset`` (Dataset or goals mapping) may supply its goal."""
+        if dataset is not None:
+            self._goals.update(getattr(dataset, "goals", dataset))
+        st = self._scene_state(episode.scene_id)
+        goal = self._find_goal(episode)
+        if not 0 <= int(episode.goal_image_id) < len(goal.image_goals):
+            raise ValueError(
+                f"episode {episode.episode_id!r}: field 'goal_image_id' = "
+                f"{episode.goal_image_id} not an index into {len(goal.image_goals)} image_goals"
+            )
+        self._state, self.episode, self.goal = st, episode, goal
+        p = np.asarray(episode.start_position, dtype=float)
+        self._pos = np.array([p[0], p[2]])
+        self._floor_y = float(p[1])
+        self._yaw = wrap_angle(episode.start_yaw)
+        self._start = (self._pos.copy(), self._yaw)
+        self._steps, self._over, self._collided = 0, False, False
+        ig = goal.image_goals[int(episode.goal_image_id)]
+        from t2nav.worlds.episodes import quaternion_to_yaw
+
+        h, w = (int(v) for v in ig.image_dimensions)
+        rgb, depth, ids = self.render_view(ig.position, quaternion_to_yaw(ig.rotation),
+                                           hfov_deg=ig.hfov, size=(h, w))  # fmt: skip
+        self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
+        return self._observe()
+
+    def step(self, action: int) -> Observation:
+        """Apply one :class:`~t2nav.worlds.base.Action` and observe."""
+        if self._state is None or self._over:
+            raise RuntimeError("episode is over (or not started): call reset(episode)")
+        a = Action(int(action))
+        self._steps += 1
+        self._collided = False
+        if a == Action.STOP:
+            self._over = True
+        elif a == Action.MOVE_FORWARD:
+            self._collided = self._move_forward()
+        elif a == Action.TURN_LEFT:
+            self._yaw = wrap_angle(self._yaw + math.radians(self.config.turn_angle_deg))
+        elif a == Action.TURN_RIGHT:
+            self._yaw = wrap_angle(self._yaw - math.radians(self.config.turn_angle_deg))
+        if self._steps >= self.config.max_steps:
+            self._over = True
+        return self._observe()
+
+    @property
+    def episode_over(self) -> bool:
+        """True after STOP or when ``max_steps`` actions were taken."""
+        return self._over
+
+    def agent_position(self) -> np.ndarray:
+        """World position (3,) [x, y, z] m of the agent (on the floor)."""
+        return np.array([self._pos[0], self._floor_y, self._pos[1]])
+
+    def agent_yaw(self) -> float:
+        """Heading (rad) about +y, habitat convention (0 looks along -z)."""
+        return self._yaw
+
+    def agent_rotation(self) -> tuple[float, float, float, float]:
+        """Heading as a quaternion [x, y, z, w]."""
+        from t2nav.worlds.episodes import yaw_to_quaternion
+
+        return yaw_to_quaternion(self._yaw)
+
+    def pose(self) -> np.ndarray:
+        """(3,) GPS + compass (x forward, y left, theta CCW) in the episode frame (m, m, rad)."""
+        p0, yaw0 = self._start
+        d = self._pos - p0
+        fwd, left = _heading(yaw0), _heading(yaw0 + 0.5 * math.pi)
+        return np.array([d @ fwd, d @ left, wrap_angle(self._yaw - yaw0)])
+
+    def geodesic_distance_to_goal(self, position: np.ndarray | None = None) -> float:
+        """Geodesic distance (m) to the nearest view point of the goal; ``inf`` if none."""
+        if self._state is None or self.goal is None:
+            raise RuntimeError("no episode: call reset(episode) first")
+        st = self._state
+        if st.geodesic is None:
+            from t2nav.worlds.geodesic import GeodesicMap
+
+            free, origin, cell = st.spec.free_space(self.config.geodesic_cell_m,
+                                                    self.config.agent_radius_m)  # fmt: skip
+            st.geodesic = GeodesicMap(free, origin, cell)
+        key = self.episode.goal_key
+        if key not in st.fields:
+            vps = np.array([v.agent_state.position for v in self.goal.view_points], dtype=float)
+            st.fields[key] = st.geodesic.field_to(vps[:, [0, 2]])
+        pos = self.agent_position() if position is None else np.asarray(position, dtype=float)
+        xz = pos[[0, 2]] if pos.shape[-1] == 3 else pos
+        return float(st.geodesic.distance(st.fields[key], xz))
+
+    def close(self) -> None:
+        """Release the renderers."""
+        for st in self._states.values():
+            st.close()
+        self._states.clear()
+        self._state = None
+
+    # --- rendering -------------------------------------------------------------------------
+    def render_view(self, position_xyz, yaw_rad: float, hfov_deg: float | None = None,
+                    size: tuple[int, int] | None = None, scene_id: str | None = None):  # fmt: skip
+        """Render from a *camera* pose (for goal images and view checks).
+
+        Parameters
+        ----------
+        position_xyz : (3,) camera position in m (an agent at ``p`` has its camera at
+            ``p + [0, camera_height_m, 0]``, see :meth:`render_agent_view`).
+        yaw_rad : heading about +y (0 looks along -z).
+        hfov_deg : horizontal FOV; default ``config.hfov_deg``.
+        size : (H, W) px; default the config's.
+        scene_id : scene to render; default the current episode's.
+
+        Returns
+        -------
+        rgb (H, W, 3) uint8, depth (H, W) float32 m along the optical axis, ids (H, W) int32.
+        """
+        st = self._scene_state(scene_id) if scene_id is not None else self._state
+        if st is None:
+            raise RuntimeError("render_view: no scene (pass scene_id or reset an episode)")
+        cfg = self.config
+        h, w = (cfg.height_px, cfg.width_px) if size is None else (int(size[0]), int(size[1]))
+        hfov = cfg.hfov_deg if hfov_deg is None else float(hfov_deg)
+        half = math.tan(math.radians(hfov) / 2.0) * h / w
+        vfov = math.degrees(2.0 * math.atan(half))
+        rgb, depth, ids = st.renderer.render(position_xyz, float(yaw_rad), vfov, w, h)
+        valid = depth > 0
+        depth = np.where(valid, np.clip(depth, cfg.depth_min_m, cfg.depth_max_m), 0.0)
+        return rgb, depth.astype(np.float32), ids
+
+    def render_agent_view(self, position_xyz, yaw_rad: float, scene_id: str | None = None):
+        """Render what an agent standing at ``position_xyz`` (floor) with ``yaw_rad`` sees."""
+        p = np.asarray(position_xyz, dtype=float) + np.array([0.0, self.config.camera_height_m, 0])
+        return self.render_view(p, yaw_rad, scene_id=scene_id)
+
+    def _observe(self) -> Observation:
+        rgb, depth, ids = self.render_agent_view(self.agent_position(), self._yaw)
+        return Observation(
+            rgb=rgb,
+            depth=depth,
+            instance_ids=ids,
+            pose=self.pose(),
+            goal=self._goal_image,
+            collided=bool(self._collided),
+            step=self._steps,
+            info={"episode_id": self.episode.episode_id, "scene_id": self.episode.scene_id},
+        )
+
+    # --- motion ----------------------------------------------------------------------------
+    def _advance(self, p: np.ndarray, d: np.ndarray) -> float:
+        """Largest t in [0, 1] (to 1/512) such that the disk stays free on ``p + [0, t] d``.
+
+        The whole path is sampled (33 points, 7.8 mm apart for a 0.25 m step, then 17 in the
+        first blocked interval), so a step cannot tunnel through a zero-thickness wall.
+        """
+        r = self.config.agent_radius_m
+        spec = self._state.spec
+        ts = np.linspace(0.0, 1.0, 33)
+        ok = spec.clearance(p + ts[:, None] * d) >= r
+        if ok.all():
+            return 1.0
+        k = int(np.argmin(ok))
+        if k == 0:
+            return 0.0
+        ts = np.linspace(ts[k - 1], ts[k], 17)
+        ok = spec.clearance(p + ts[:, None] * d) >= r
+        return float(ts[int(np.argmin(ok)) - 1])
+
+    def _move_forward(self) -> bool:
+        step = self.config.forward_step_m * _heading(self._yaw)
+        t = self._advance(self._pos, step)
+        if t == 1.0:
+            self._pos = self._pos + step
+            return False
+        p = self._pos + t * step
+        if self.config.allow_sliding:
+            rest = (1.0 - t) * step
+            best = np.zeros(2)
+            for axis in (0, 1):  # the axis-aligned part of the rest that goes farthest
+                d = np.zeros(2)
+                d[axis] = rest[axis]
+                if abs(d[axis]) > 1e-9:
+                    moved = self._advance(p, d) * d
+                    if np.abs(moved).sum() > np.abs(best).sum() + 1e-12:
+                        best = moved
+            p = p + best
+        self._pos = p
+        return True
+
+
+def __getattr__(name: str):
+    """Lazy ``MiniHouseGymEnv`` (imports gymnasium only when asked for)."""
+    if name == "MiniHouseGymEnv":
+        from t2nav.worlds._miniworld_gym import MiniHouseGymEnv
+
+        return MiniHouseGymEnv
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
