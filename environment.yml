@@ -37,4 +37,6 @@ dependencies:
       - dask[distributed]>=2023.1
       - pytest>=7.0
       - ruff>=0.5
+      - pyyaml>=6.0
+      - scikit-learn>=1.0
       - -e .[all]

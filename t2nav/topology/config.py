@@ -38,7 +38,7 @@ class TSLCConfig:
     exclude_recent_signatures: int = 3  # never match the last few stored signatures
     reduction: str = "none"  # "none" (exact) or "epsnet" (cumulative mode only)
     epsnet_radius_m: float = 0.3  # greedy eps-net radius in the embedded space
-    epsnet_cap: int = 200  # the radius grows by epsnet_growth until the net fits
+    epsnet_cap: int = 150  # the radius grows by epsnet_growth until the net fits
     epsnet_growth: float = 1.25
     prune_with_bounds: bool = True  # skip exact W2 that the norm bounds decide
 

@@ -1,0 +1,153 @@
+"""Tests of the TSLC loop detector (Algorithm 1)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from t2nav.topology import LoopDetector, TSLCConfig, epsnet_indices
+from t2nav.topology.synthetic import (
+    exploring_trajectory,
+    laps_trajectory,
+    room_walk_trajectory,
+    straight_trajectory,
+)
+
+
+def decisions(det):
+    return [
+        (s, r.detected, r.match["index"] if r.match else None, r.confidence)
+        for s, _, r in det.history
+    ]
+
+
+def run(det, poses):
+    for p in poses:
+        det.update(p)
+    return decisions(det)
+
+
+def test_nothing_under_min_poses_and_only_every_interval():
+    det = LoopDetector()
+    poses = laps_trajectory(2.0)
+    for i in range(9):
+        assert det.update(poses[i], step=0) == (False, None, 0.0)
+    assert det.stats["signatures"] == 0
+    for i in range(9, 40):
+        det.update(poses[i])
+    assert [s for s, _, _ in det.history] == [10, 20, 30]
+
+
+def test_fires_on_repeated_laps():
+    det = LoopDetector()
+    hist = run(det, laps_trajectory(3.0, radius=2.0, noise_m=0.02, seed=1))
+    fired = [h for h in hist if h[1]]
+    assert len(fired) >= 3
+    lap = 2 * np.pi * 2.0 / 0.25
+    assert all(s > lap for s, *_ in fired)  # only once a loop has been closed
+    assert all(0.0 < c <= 1.0 for *_, c in fired)
+    _, _, res = det.history[-1]
+    assert res.match is None or res.match["position"].shape == (2,)
+
+
+def test_window_mode_fires_on_tight_laps_only():
+    det = LoopDetector(mode="window")
+    assert any(h[1] for h in run(det, laps_trajectory(4.0, radius=0.8)))
+    det = LoopDetector(mode="window")
+    assert not any(h[1] for h in run(det, exploring_trajectory(300, seed=4)))
+
+
+@pytest.mark.parametrize("mode", ["cumulative", "window"])
+@pytest.mark.parametrize(
+    "poses", [straight_trajectory(400), exploring_trajectory(400, seed=0)], ids=["line", "explore"]
+)
+def test_quiet_on_straight_exploration(mode, poses):
+    det = LoopDetector(mode=mode)
+    hist = run(det, poses)
+    assert len(hist) == 39
+    assert not any(h[1] for h in hist)
+
+
+@pytest.mark.parametrize("mode", ["cumulative", "window"])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_pruning_never_changes_a_decision(mode, seed):
+    poses = room_walk_trajectory(260, size_m=6.0, seed=seed)
+    pruned = LoopDetector(mode=mode, prune_with_bounds=True)
+    full = LoopDetector(mode=mode, prune_with_bounds=False)
+    a, b = run(pruned, poses), run(full, poses)
+    assert a == b
+    assert pruned.stats["exact_w2"] <= full.stats["exact_w2"]
+    if mode == "cumulative":
+        assert any(h[1] for h in a)  # the comparison is not vacuous
+
+
+def test_pruning_with_many_stored_signatures():
+    rng = np.random.default_rng(0)
+    base = LoopDetector()
+    sigs = []
+    for _ in range(120):
+        k = rng.integers(0, 6)
+        b = rng.uniform(0, 2, k)
+        dgm = np.column_stack([b, b + rng.uniform(0.1, 2.5, k)])
+        sigs.append(base.make_signature(dgm, rng.uniform(-1, 1, 2)))
+    queries = [base.make_signature(s.diagram + 0.05, s.position) for s in sigs[:40]]
+    full = LoopDetector(prune_with_bounds=False, exclude_recent_signatures=0)
+    pruned = LoopDetector(exclude_recent_signatures=0)
+    for det in (full, pruned):
+        for s in sigs:
+            det.add_signature(s)
+    for q in queries:
+        d_full, j_full = full.match(q)
+        d_pruned, j_pruned = pruned.match(q)
+        if d_full < 2.0:
+            assert (d_pruned, j_pruned) == (d_full, j_full)
+        else:
+            assert not d_pruned < 2.0
+    assert pruned.stats["exact_w2"] < full.stats["exact_w2"]
+
+
+def test_whole_trajectory_input_equals_incremental_and_is_deterministic():
+    poses = room_walk_trajectory(150, seed=7)
+    inc = run(LoopDetector(), poses)
+    det = LoopDetector()
+    for i in range(len(poses)):
+        det.update(poses[: i + 1])
+    assert decisions(det) == inc
+    assert run(LoopDetector(), poses) == inc
+    with pytest.raises(ValueError, match="poses"):
+        det.update(poses[:10])
+
+
+def test_epsnet_is_incremental_greedy_net():
+    poses = room_walk_trajectory(300, seed=1)
+    det = LoopDetector(reduction="epsnet", epsnet_cap=1000)
+    run(det, poses)
+    z = np.column_stack([poses[:, :2], 0.5 * np.sin(poses[:, 2])])
+    np.testing.assert_array_equal(det._net, epsnet_indices(z, 0.3))
+    capped = LoopDetector(reduction="epsnet", epsnet_cap=40)
+    run(capped, poses)
+    assert len(capped.signature_points()) <= 40
+
+
+def test_bad_input_and_config():
+    det = LoopDetector()
+    with pytest.raises(ValueError, match="poses"):
+        det.update([0.0, np.nan, 0.0])
+    with pytest.raises(ValueError, match="poses"):
+        det.update(np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="mode"):
+        TSLCConfig(mode="segments")
+    with pytest.raises(ValueError, match="eps_max_m"):
+        TSLCConfig(eps_max_m=-1.0)
+    assert LoopDetector.from_config(TSLCConfig(mode="window")).config.mode == "window"
+
+
+def test_paper_style_pipeline_agrees():
+    pytest.importorskip("sklearn")
+    from t2nav.topology import PaperStyleLoopDetector
+
+    poses = room_walk_trajectory(120, size_m=5.0, seed=3)
+    a = run(LoopDetector(), poses)
+    b = run(PaperStyleLoopDetector(), poses)
+    assert [h[:3] for h in a] == [h[:3] for h in b]
+    np.testing.assert_allclose([h[3] for h in a], [h[3] for h in b], atol=1e-4)
