@@ -83,6 +83,9 @@ def test_link_radius_is_where_similarity_meets_tau():
     assert similarity([0, 0, 0], 1, [r, 0, 0], 1, alpha=0.4, sigma_p=0.8) == pytest.approx(0.7)
     assert link_radius(0.5, 0.5, 0.6, same_label=False) == 0.0
     assert link_radius(0.5, 0.5, 0.4) == math.inf
+    assert link_radius(0.5, 0.5, 0.5) == math.inf  # sim > 0.5 at every finite distance
+    assert link_radius(1.0, 0.5, 1.0) == 0.0  # sim = 1 is never > tau = 1
+    assert link_radius(1.0, 0.5, 0.9) == math.inf
 
 
 # ---------------------------------------------------------------- snapshots
@@ -409,6 +412,10 @@ def test_bad_calls_raise():
         temporal_edge_weight(np.zeros(2), np.zeros(2), gamma=1.0, lam=1.0)
     with pytest.raises(ValueError, match="sigma_p"):
         similarity(np.zeros(3), "a", np.zeros(3), "a", alpha=0.5, sigma_p=-1.0)
+    with pytest.raises(ValueError, match="p_j row 1"):
+        similarity(np.zeros((2, 3)), "a", [[0, 0, 0], [0, np.nan, 0]], ["a", "a"], 0.5, 1.0)
+    with pytest.raises(ValueError, match="f_i"):
+        temporal_edge_weight([0.0, np.inf], [0.0, 0.0], gamma=0.9, lam=1.0)
     with pytest.raises(ValueError, match="l_j"):
         similarity(np.zeros((2, 3)), ["a", "b"], np.zeros((2, 3)), ["a"], alpha=0.5, sigma_p=1.0)
     with pytest.raises(ValueError, match="positions"):

@@ -104,6 +104,32 @@ def test_deaths_are_capped_at_max_edge():
     assert dgm[0, 1] == 5.0
 
 
+def test_h1_survives_a_complex_without_triangles():
+    # unit square, max_edge 1.2 < sqrt(2): four edges, no triangle; the loop is born at 1 and
+    # capped at 1.2. gudhi's persistence_dim_max=False would drop H1 of such a 1-dim tree.
+    from t2nav.topology.persistence import _pd1_collapse
+
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    for fn in (pd1, pd1_simplex_tree):
+        np.testing.assert_allclose(fn(square, max_edge=1.2), [[1.0, 1.2]], atol=1e-12)
+    np.testing.assert_allclose(_pd1_collapse(square, 1.2), [[1.0, np.inf]])
+    # the edge-collapse fallback also keeps a loop that never dies (collapse leaves a cycle)
+    raw = _pd1_collapse(circle_points(120, 4.0), 5.0)
+    assert raw.shape == (1, 2) and raw[0, 1] == np.inf
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_edge_collapse_fallback_matches_ripser(seed):
+    from t2nav.topology.persistence import _pd1_collapse, finish_diagram
+
+    rng = np.random.default_rng(10 + seed)
+    pts = rng.uniform(-2, 2, size=(40, 3)) * [1.0, 1.0, 0.3]
+    for max_edge in (5.0, 1.0):
+        ref = pd1(pts, max_edge=max_edge, tau_p=0.0)
+        got = finish_diagram(_pd1_collapse(pts, max_edge), max_edge, 0.0)
+        np.testing.assert_allclose(got, ref, atol=1e-12)
+
+
 @pytest.mark.parametrize("seed", range(6))
 def test_pd1_matches_plain_simplex_tree(seed):
     rng = np.random.default_rng(seed)
@@ -152,6 +178,20 @@ def test_w2_equals_pot_on_random_diagrams_including_empty():
         assert abs(w2(a, b) - ref) <= 1e-9
     assert w2(np.empty((0, 2)), np.empty((0, 2))) == 0.0
     assert w2([], [[0.0, 1.0]]) == pytest.approx(1 / np.sqrt(2))
+
+
+def test_w2_equals_pot_on_near_identical_diagrams():
+    # W2 near 0 between large diagrams: D_a + D_b + (reduced optimum) would cancel and give
+    # errors of 1e-7; summing the optimal plan's own costs keeps 1e-9.
+    wasserstein = pytest.importorskip("gudhi.wasserstein")
+    rng = np.random.default_rng(5)
+    for k in (1, 2, 7, 25):
+        a = random_diagram(rng, k) + [0.0, 2.0]
+        for eps in (0.0, 1e-9, 1e-6):
+            b = (a + eps * rng.normal(size=a.shape))[rng.permutation(k)]
+            ref = wasserstein.wasserstein_distance(a, b, order=2, internal_p=2)
+            assert abs(w2(a, b) - ref) <= 1e-9
+    assert w2(a, a) == 0.0
 
 
 def test_w2_hand_example_and_sqrt_w1_pitfall():

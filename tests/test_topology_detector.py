@@ -106,6 +106,35 @@ def test_pruning_with_many_stored_signatures():
     assert pruned.stats["exact_w2"] < full.stats["exact_w2"]
 
 
+def test_vectorised_small_w2_equals_w2():
+    from t2nav.topology import w2
+
+    rng = np.random.default_rng(1)
+    det = LoopDetector(exclude_recent_signatures=0)
+    for _ in range(60):
+        k = rng.integers(0, 3)
+        b = rng.uniform(0, 2, k)
+        det.add_signature(
+            det.make_signature(np.column_stack([b, b + rng.uniform(0, 2, k)]), [0, 0])
+        )
+    cand = np.arange(60)
+    for k in (1, 2, 5):
+        b = rng.uniform(0, 2, k)
+        cur = det.make_signature(np.column_stack([b, b + rng.uniform(0, 2, k)]), [0, 0])
+        known = det.small_w2(cur, cand)
+        small = np.flatnonzero(~np.isnan(known))
+        assert small.size == sum(len(s.diagram) <= 1 for s in det.signatures)
+        for j in small:
+            assert known[j] == w2(cur.diagram, det.signatures[j].diagram)
+
+
+def test_literal_algorithm_fires_on_a_straight_corridor():
+    # without the two extra rules, empty diagrams match each other at distance 0
+    det = LoopDetector(min_features=0, exclude_recent_signatures=0)
+    hist = run(det, straight_trajectory(100))
+    assert all(h[1] for h in hist[1:]) and hist[1][3] == 1.0
+
+
 def test_whole_trajectory_input_equals_incremental_and_is_deterministic():
     poses = room_walk_trajectory(150, seed=7)
     inc = run(LoopDetector(), poses)

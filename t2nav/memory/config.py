@@ -38,7 +38,8 @@ class TeRMConfig:
     """Hyper-parameters of the temporal reasoning memory (paper section 4.2).
 
     K and gamma are the paper's; alpha, sigma_p_m, lam and tau are not given by the paper
-    and are the kit's choices (reasons in :mod:`t2nav.memory.config`).
+    and are the kit's choices (reasons in :mod:`t2nav.memory.config`). Introduced in
+    notebook 01.
     """
 
     K: int = 100  # snapshots kept in the sliding window

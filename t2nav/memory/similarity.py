@@ -32,6 +32,9 @@ def _points(x: np.ndarray, name: str, dim: int | None = None) -> tuple[np.ndarra
     if a.ndim != 2 or (dim is not None and a.shape[1] != dim):
         want = f"(N, {dim})" if dim is not None else "(N, d)"
         raise ValueError(f"{name} must have shape {want} or ({dim or 'd'},), got {np.shape(x)}")
+    bad = ~np.isfinite(a).all(axis=1)
+    if bad.any():
+        raise ValueError(f"{name} row {int(np.flatnonzero(bad)[0])} is not finite (NaN or inf)")
     return a, single
 
 
@@ -155,8 +158,10 @@ def link_radius(alpha: float, sigma_p: float, tau: float, same_label: bool = Tru
     Introduced in notebook 01.
     """
     need = tau - alpha * (1.0 if same_label else 0.0)
-    if need <= 0.0:
+    if need < 0.0:
         return math.inf
-    if need >= 1.0 - alpha:
+    if need >= 1.0 - alpha:  # also alpha = 1 with tau = alpha: sim = tau is not > tau
         return 0.0
+    if need == 0.0:
+        return math.inf
     return float(sigma_p * math.log((1.0 - alpha) / need))

@@ -18,6 +18,7 @@ class TSLCConfig:
     two weights are the paper's. Everything else is a documented choice of this kit (see
     :mod:`t2nav.topology.detector`): the paper gives no R_search, no landscape grid, no
     trajectory mode and no rule against matching a signature with its own recent past.
+    Introduced in notebook 02 (used in notebook 03).
     """
 
     r: float = 0.5  # weight of the heading coordinate r * sin(theta), metres

@@ -25,6 +25,8 @@ Choices
   2.5 m back, is always within R_search): a detection needs at least ``min_features`` points
   in the current PD1, and the last ``exclude_recent_signatures`` stored signatures (3, i.e.
   30 steps, which also makes consecutive windows disjoint) are never candidates.
+  ``min_features=0, exclude_recent_signatures=0`` is the literal algorithm (tested to fire on
+  a straight corridor).
 - R_search (not given by the paper) is 3 m, distances are measured between the (x, y) of the
   current pose and the pose at which a signature was stored.
 - d = 0.7 W2 + 0.3 L with L the exact function-norm landscape distance over [0, eps_max]
@@ -40,10 +42,12 @@ Choices
   (d, index) so far (a 1e-9 relative slack guards against rounding). The result
   (detected, index, confidence) is bit-identical to the full scan (``prune_with_bounds=False``).
 - The eps-net defaults (0.3 m, at most 150 points, radius x1.25 when full) were picked with
-  ``bench/tslc_bench.py``: 150 rather than 200 points keeps a call at n = 2000 well under 10 ms
-  on the shared 2-core machine; it left every detected/not-detected decision unchanged on the
-  benchmark's trajectories, while the matched index (often one of several near-identical
-  cumulative signatures) agreed in about 82-86% of calls.
+  ``bench/tslc_bench.py``: 150 rather than 200 points keeps a call at n = 2000 at 6-11 ms
+  on the shared 2-core machine (median 10.7 ms in the review run of 2026-12-12, with other
+  jobs running; the landscape distances to ~70 candidates take 2-6 ms of it); it left every
+  detected/not-detected decision unchanged on the benchmark's trajectories, while the matched
+  index (often one of several near-identical cumulative signatures) agreed in about 82-86% of
+  calls (85.4% in that run).
 """
 
 from __future__ import annotations
@@ -68,7 +72,10 @@ from t2nav.topology.persistence import pd1
 
 
 class LoopResult(NamedTuple):
-    """What :meth:`LoopDetector.update` returns; unpacks as (detected, match, confidence)."""
+    """What :meth:`LoopDetector.update` returns; unpacks as (detected, match, confidence).
+
+    Introduced in notebook 03.
+    """
 
     detected: bool
     match: dict | None
@@ -89,7 +96,9 @@ class Signature:
     position : (2,) float array, metres
     step : int
     w2_norm, landscape_norm : float
-        Distances to the empty diagram / zero landscape.
+        Distances to the empty diagram / zero landscape, metres and metres^(3/2).
+
+    Introduced in notebook 03.
     """
 
     diagram: np.ndarray
@@ -259,7 +268,7 @@ class LoopDetector:
         """
         cfg = self.config
         n_old = len(self.signatures) - cfg.exclude_recent_signatures
-        if n_old <= 0 or cur.diagram.shape[0] < max(cfg.min_features, 1):
+        if n_old <= 0 or cur.diagram.shape[0] < cfg.min_features:
             return np.inf, -1
         d2 = np.sum((self._pos[:n_old] - cur.position) ** 2, axis=1)
         cand = np.flatnonzero(d2 <= cfg.r_search_m**2)
@@ -292,7 +301,7 @@ class LoopDetector:
 
     def small_w2(self, cur: Signature, cand: np.ndarray) -> np.ndarray:
         """W2 from ``cur`` to candidates with at most one diagram point, in one vectorised
-        pass (NaN for the others); the same arithmetic as :func:`~matching.w2`."""
+        pass (NaN for the others); the same plan and sums as :func:`~matching.w2`."""
         out = np.full(cand.size, np.nan)
         sizes = self._size[cand]
         out[sizes == 0] = cur.w2_norm
@@ -302,11 +311,19 @@ class LoopDetector:
             b = self._one[cand[one]]
             da = (a[:, 1] - a[:, 0]) ** 2 / 2.0
             db = (b[:, 1] - b[:, 0]) ** 2 / 2.0
-            diff0 = a[:, None, 0] - b[None, :, 0]
-            diff1 = a[:, None, 1] - b[None, :, 1]
-            reduced = np.minimum(diff0 * diff0 + diff1 * diff1 - da[:, None] - db[None, :], 0.0)
-            total = da.sum() + db + reduced.min(axis=0)
-            out[one] = np.sqrt(np.maximum(total, 0.0))
+            diff0 = b[:, None, 0] - a[None, :, 0]  # (candidates, points of cur)
+            diff1 = b[:, None, 1] - a[None, :, 1]
+            sq = diff0 * diff0 + diff1 * diff1
+            reduced = np.minimum(sq - da[None, :] - db[:, None], 0.0)
+            best = np.argmin(reduced, axis=1)  # first minimum, as w2
+            rows = np.arange(one.size)
+            matched = reduced[rows, best] < 0.0
+            free_a = np.ones(reduced.shape, dtype=bool)
+            free_a[rows[matched], best[matched]] = False
+            total = np.where(matched, sq[rows, best], 0.0)
+            total = total + np.where(free_a, da[None, :], 0.0).sum(axis=1)
+            total = total + np.where(matched, 0.0, db)
+            out[one] = np.sqrt(total)
         return out
 
     def _w2_at(self, cur: Signature, j: int, known: float) -> float:

@@ -11,7 +11,10 @@ Choices
 - :func:`w2` solves the equivalent reduced problem: with D = sum of squared diagonal costs,
   W2^2 = D_a + D_b + min over partial matchings of sum(|a_i - b_j|^2 - da_i - db_j), i.e. a
   k x m assignment on min(reduced cost, 0) instead of the (k + m)^2 augmented matrix
-  (:func:`w2_cost_matrix`, used in notebook 03); the two are equal.
+  (:func:`w2_cost_matrix`, used in notebook 03); the two are equal. The returned value sums
+  the optimal plan's own non-negative costs (matched squared distances plus diagonal costs of
+  the unmatched points), not ``D_a + D_b + optimum``: that difference cancels when the
+  diagrams are nearly equal and was off by up to 2e-7 against POT.
 - :func:`diagram_norm` is N(X) = W2(X, empty). The triangle inequality and the all-to-diagonal
   matching give ``|N(X) - N(Y)| <= W2(X, Y) <= sqrt(N(X)^2 + N(Y)^2)``.
 - Errata 8: the landscape layers are the standard tents ``min(t - b, d - t)^+`` (gudhi's
@@ -107,18 +110,34 @@ def _w2(a: np.ndarray, b: np.ndarray) -> float:
     db = (b[:, 1] - b[:, 0]) ** 2 / 2.0
     diff0 = a[:, None, 0] - b[None, :, 0]
     diff1 = a[:, None, 1] - b[None, :, 1]
-    reduced = np.minimum(diff0 * diff0 + diff1 * diff1 - da[:, None] - db[None, :], 0.0)
+    sq = diff0 * diff0 + diff1 * diff1
+    reduced = np.minimum(sq - da[:, None] - db[None, :], 0.0)
     if reduced.shape[0] == 1 or reduced.shape[1] == 1:  # one point: its best partner
-        best = float(reduced.min())
+        rows, cols = np.unravel_index(np.array([np.argmin(reduced)]), reduced.shape)
     else:
         rows, cols = linear_sum_assignment(reduced)
-        best = float(reduced[rows, cols].sum())
-    total = da.sum() + db.sum() + best
-    return float(np.sqrt(max(total, 0.0)))
+    keep = reduced[rows, cols] < 0.0  # pairs with reduced cost 0 go to the diagonal
+    rows, cols = rows[keep], cols[keep]
+    free_a = np.ones(a.shape[0], dtype=bool)
+    free_b = np.ones(b.shape[0], dtype=bool)
+    free_a[rows] = False
+    free_b[cols] = False
+    # Sum the optimal plan's own (non-negative) costs rather than D_a + D_b + best: the
+    # latter cancels catastrophically for near-identical diagrams (errors up to 2e-7 in W2).
+    total = sq[rows, cols].sum() + np.where(free_a, da, 0.0).sum()
+    total = total + np.where(free_b, db, 0.0).sum()
+    return float(np.sqrt(total))
 
 
 def landscape_grid(t_min: float = 0.0, t_max: float = 5.0, resolution: int = 100) -> np.ndarray:
-    """The fixed grid ``linspace(t_min, t_max, resolution)`` of :func:`landscape`, metres."""
+    """The fixed grid ``linspace(t_min, t_max, resolution)`` of :func:`landscape`, metres.
+
+    Introduced in notebook 03.
+
+    Returns
+    -------
+    (resolution,) float array, metres.
+    """
     if not (np.isfinite(t_min) and np.isfinite(t_max) and t_min < t_max):
         raise ValueError(f"need finite t_min < t_max, got t_min={t_min!r}, t_max={t_max!r}")
     if int(resolution) < 2:

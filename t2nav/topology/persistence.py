@@ -5,12 +5,14 @@ Choices
 - Errata 2 and 4: H1 comes from reducing the boundary matrix of the 2-skeleton over F2
   (union-find gives only H0). Edges and triangles are all H1 needs: H1 of the 2-skeleton equals
   H1 of the full Rips complex; H2 would need tetrahedra.
-- Engine: gudhi's Ripser port (``gudhi._ripser_ext``, the code behind
-  ``gudhi.sklearn.RipsPersistence``) on the dense distance matrix with ``max_dimension=1``.
-  It enumerates triangles implicitly and uses apparent pairs and the clearing trick, so no
-  simplex tree is ever stored (a full simplex tree needs gigabytes at 2000 poses). If that
-  private module is missing (older gudhi), a simplex tree after edge collapse is used; both
-  give the same diagram (edge collapse preserves persistence exactly).
+- Engine: gudhi's Ripser port (``gudhi._ripser_ext``; ``gudhi._ripser`` in gudhi 3.11, the
+  build Python 3.9 gets; the code behind ``gudhi.sklearn.RipsPersistence``) on the dense
+  distance matrix with ``max_dimension=1``. It enumerates triangles implicitly and uses
+  apparent pairs and the clearing trick, so no simplex tree is ever stored (a full simplex
+  tree needs gigabytes at 2000 poses). If that private module is missing, a simplex tree after
+  edge collapse is used; both give the same diagram (edge collapse preserves persistence
+  exactly). Simplex trees without any triangle need ``persistence_dim_max=True`` or gudhi
+  drops their H1 (see ``_persistence``).
 - Errata 9: classes still alive at ``max_edge`` get death ``max_edge`` (never inf).
 - Only points with persistence ``d - b > tau_p`` are kept; rows are sorted by (birth, death).
 """
@@ -22,10 +24,13 @@ from scipy.spatial.distance import pdist, squareform
 
 from t2nav.topology.embedding import check_points
 
-try:  # gudhi >= 3.10
+try:  # gudhi 3.13 (nanobind build)
     from gudhi._ripser_ext import _full as _ripser_full
 except ImportError:  # pragma: no cover - depends on the gudhi build
-    _ripser_full = None
+    try:  # gudhi 3.11 (pybind11 build; the one Python 3.9 gets)
+        from gudhi._ripser import _full as _ripser_full
+    except ImportError:
+        _ripser_full = None
 
 
 def _check_args(max_edge: float, tau_p: float) -> None:
@@ -55,14 +60,24 @@ def finish_diagram(raw, max_edge: float, tau_p: float) -> np.ndarray:
     return np.ascontiguousarray(dgm[order])
 
 
-def _pd1_collapse(points: np.ndarray, max_edge: float) -> np.ndarray:  # pragma: no cover
+def _pd1_collapse(points: np.ndarray, max_edge: float) -> np.ndarray:
     import gudhi
 
     st = gudhi.RipsComplex(points=points, max_edge_length=max_edge).create_simplex_tree(1)
     st.collapse_edges(nb_iterations=3)
     st.expansion(2)
-    st.compute_persistence(persistence_dim_max=False)
+    _persistence(st)
     return st.persistence_intervals_in_dimension(1)
+
+
+def _persistence(st) -> None:
+    """Persistence of a simplex tree of dimension <= 2, H1 always included.
+
+    ``persistence_dim_max=False`` skips the homology of the tree's top dimension; when no
+    triangle exists (a square whose diagonals exceed max_edge, or a cycle left by edge
+    collapse) the top dimension is 1 and H1 would be silently dropped.
+    """
+    st.compute_persistence(persistence_dim_max=st.dimension() < 2)
 
 
 def pd1(points, max_edge: float = 5.0, tau_p: float = 0.1) -> np.ndarray:
@@ -121,5 +136,5 @@ def pd1_simplex_tree(points, max_edge: float = 5.0, tau_p: float = 0.1) -> np.nd
     st = gudhi.RipsComplex(points=pts, max_edge_length=max_edge).create_simplex_tree(
         max_dimension=2
     )
-    st.compute_persistence(persistence_dim_max=False)
+    _persistence(st)
     return finish_diagram(st.persistence_intervals_in_dimension(1), max_edge, tau_p)
