@@ -1,0 +1,117 @@
+"""``t2nav episodes``: generate, verify and validate instance-image-navigation splits.
+
+- ``t2nav episodes generate --split ci`` writes the houses to ``data/scenes/`` and the split to
+  ``data/episodes/instance_imagenav/ci/`` (``--root``/``--scenes`` write elsewhere).
+- ``t2nav episodes verify --split val`` regenerates into a temporary folder and compares every
+  file byte for byte with the shipped one (exit 1 on any difference). About 5 s for ``ci``
+  and about a minute for ``val`` on 2 cores; the test suite checks ``ci`` only.
+- ``t2nav episodes validate --split ci`` loads a split with the shared loader, checks that
+  every start and view point is navigable in its house, and prints counts, the start-distance
+  spread and the files' SHA-256 (for the data registry).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import sys
+import tempfile
+from pathlib import Path
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _generate(args) -> int:
+    from t2nav.worlds.generate import generate_split
+
+    files = generate_split(args.split, root=args.root, scenes_folder=args.scenes, progress=True)
+    for f in files:
+        print(f"{_sha256(f)}  {f}")
+    return 0
+
+
+def _verify(args) -> int:
+    from t2nav.worlds.episodes import split_path
+    from t2nav.worlds.generate import generate_split, scenes_dir
+
+    shipped_root = split_path(args.split, args.root).parent
+    shipped_scenes = Path(args.scenes) if args.scenes else scenes_dir()
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        files = generate_split(
+            args.split, root=tmp / "episodes", scenes_folder=tmp / "scenes", progress=True
+        )
+        bad = 0
+        for f in files:
+            if f.is_relative_to(tmp / "scenes"):
+                ref = shipped_scenes / f.relative_to(tmp / "scenes")
+            else:
+                ref = shipped_root / f.relative_to(tmp / "episodes")
+            same = ref.is_file() and ref.read_bytes() == f.read_bytes()
+            bad += not same
+            print(f"{'ok  ' if same else 'DIFF'} {ref}")
+        shipped_content = split_path(args.split, args.root) / "content"
+        fresh = {p.name for p in (tmp / "episodes" / args.split / "content").glob("*.json.gz")}
+        for extra in sorted(shipped_content.glob("*.json.gz")):
+            if extra.name not in fresh:
+                bad += 1
+                print(f"EXTRA {extra}")
+    print(f"{args.split}: {len(files) - bad}/{len(files)} files reproduced bit for bit")
+    return 0 if bad == 0 else 1
+
+
+def _validate(args) -> int:
+    import numpy as np
+
+    from t2nav.worlds.episodes import load_split, split_path
+    from t2nav.worlds.generate import navigability_checker
+
+    nav = None if args.no_navigability else navigability_checker(args.scenes)
+    ds = load_split(args.root, args.split, navigable=nav)
+    d = np.array([e.geodesic_distance for e in ds.episodes])
+    same = [e.info.get("same_category_instances", 0) >= 2 for e in ds.episodes]
+    if not args.no_navigability:
+        print(f"{args.split}: every start and view point is navigable in its house")
+    print(
+        f"{args.split}: {len(ds.episodes)} episodes, {len(ds.scenes())} scenes, "
+        f"{len(ds.goals)} goals; start distance min/median/max "
+        f"{d.min():.2f}/{np.median(d):.2f}/{d.max():.2f} m; "
+        f"{100 * np.mean(same):.0f}% with >= 2 instances of the goal category"
+    )
+    folder = split_path(args.split, args.root)
+    for f in sorted(folder.rglob("*.json.gz")):
+        print(f"{_sha256(f)}  {f}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``t2nav episodes``."""
+    p = argparse.ArgumentParser(prog="t2nav episodes", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    for name, text in (
+        ("generate", "generate a split's houses and episodes from its seeds"),
+        ("verify", "regenerate a split in a temporary folder and compare with the shipped files"),
+        ("validate", "load a split, check every field and navigability, print checksums"),
+    ):
+        s = sub.add_parser(name, help=text, description=text)
+        s.add_argument("--split", required=True, help="ci or val (see t2nav.worlds.generate)")
+        s.add_argument("--root", default=None, help="episodes folder (default: shipped data)")
+        s.add_argument("--scenes", default=None, help="scene specs folder (default: shipped)")
+        if name == "validate":
+            s.add_argument(
+                "--no-navigability",
+                action="store_true",
+                help="check fields only (e.g. habitat-lab HM3D files, which have no scene spec)",
+            )
+    args = p.parse_args(argv)
+    try:
+        return {"generate": _generate, "verify": _verify, "validate": _validate}[args.cmd](args)
+    except ValueError as exc:
+        print(f"t2nav episodes {args.cmd}: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,295 @@
+"""habitat-sim backend: HM3D scenes with habitat-lab InstanceImageNav v3 episodes.
+
+:class:`HabitatWorld` implements :class:`t2nav.worlds.base.World` on habitat-sim's public API
+(``habitat_sim.Simulator``, ``CameraSensorSpec``, ``AgentConfiguration``, ``ActionSpec``,
+``PathFinder`` and ``MultiGoalShortestPath``). It reads episodes with the same loader as the
+embedded split (:func:`t2nav.worlds.episodes.load_split`), so the agent, runner and metrics
+do not change between backends. habitat-sim is imported lazily, in the constructor, so this
+module imports everywhere.
+
+habitat-sim does not install on the kit's machines (no Linux wheel on PyPI, see
+``environment.yml``); where conda works::
+
+    conda env create -f environment.yml   # Python 3.9, habitat-sim 0.3.3 headless
+
+Choices
+-------
+- Sensors: RGB, depth (metres, unnormalised) and semantic cameras at ``camera_height_m``
+  with the config's HFOV and resolution; habitat-lab's benchmark uses 480 x 640 at 79 deg,
+  which ``WorldConfig(width_px=640, height_px=480)`` reproduces.
+- Instance ids: HM3D's semantic sensor returns per-pixel ``semantic_id`` values, the same
+  numbering as InstanceImageNav's ``goal_object_id``; they are passed through as int32 with
+  0 = nothing (HM3D's 0 is unannotated).
+- Goal images are rendered from each image goal's own camera (position, rotation, hfov,
+  image_dimensions) by three extra sensors added once per (size, hfov) and posed through the
+  agent state's ``sensor_states``, as habitat-lab's ``InstanceImageGoalSensor`` does.
+- Geodesic distance: ``MultiGoalShortestPath`` from the agent to all view points of the goal
+  (habitat-lab's ``DistanceToGoal`` with ``distance_to: VIEW_POINTS``).
+- No GPU (no ``/dev/nvidiactl``): ``gpu_device_id = -1`` and ``HSIM_DISABLE_CUDA_DEVICE=1``,
+  so habitat-sim renders through Mesa EGL on the CPU instead of failing on the CUDA device.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from t2nav.worlds.base import Action, GoalImage, Observation
+from t2nav.worlds.config import WorldConfig
+from t2nav.worlds.episodes import episode_pose, quaternion_to_yaw
+
+__all__ = ["INSTALL_HINT", "HabitatWorld", "habitat_available", "import_habitat_sim"]
+
+INSTALL_HINT = (
+    "habitat-sim is not installed; it has no Linux wheel on PyPI. Create the conda "
+    "environment with `conda env create -f environment.yml` (Python 3.9 with "
+    "habitat-sim=0.3.3 withbullet headless from -c conda-forge -c aihabitat)"
+)
+
+
+def _has_gpu() -> bool:
+    return os.path.exists("/dev/nvidiactl") or os.path.exists("/dev/nvidia0")
+
+
+def import_habitat_sim():
+    """Import habitat-sim (disabling its CUDA device without a GPU); ImportError with a hint."""
+    if not _has_gpu():
+        os.environ.setdefault("HSIM_DISABLE_CUDA_DEVICE", "1")
+    try:
+        import habitat_sim
+    except ImportError as exc:  # also covers broken installs (missing magnum, glibc)
+        raise ImportError(f"{INSTALL_HINT} ({exc})") from exc
+    return habitat_sim
+
+
+def habitat_available() -> tuple[bool, str]:
+    """(True, version) if habitat-sim imports here, else (False, how to install it).
+
+    Used by ``t2nav doctor``.
+    """
+    try:
+        hs = import_habitat_sim()
+    except ImportError as exc:
+        return False, str(exc)
+    return True, str(getattr(hs, "__version__", "unknown version"))
+
+
+class HabitatWorld:
+    """An instance-image-navigation world on habitat-sim.
+
+    Parameters
+    ----------
+    dataset : :class:`t2nav.worlds.episodes.Dataset` of the episodes to run (its goals).
+    scenes_dir : folder the episodes' ``scene_id`` paths are relative to
+        (habitat-lab's ``data/scene_datasets``).
+    scene_dataset_config : scene dataset config (``hm3d_annotated_basis.scene_dataset_config
+        .json``); default: each episode's ``scene_dataset_config`` relative to ``scenes_dir``.
+    config : sensors, motion and step budget.
+
+    Introduced in notebook 04 (shown, not run, without habitat-sim).
+    """
+
+    def __init__(
+        self,
+        dataset,
+        scenes_dir: str | Path = "data/scene_datasets",
+        scene_dataset_config: str | Path | None = None,
+        config: WorldConfig | None = None,
+    ) -> None:
+        self._hs = import_habitat_sim()
+        self.dataset = dataset
+        self.scenes_dir = Path(scenes_dir)
+        self.scene_dataset_config = scene_dataset_config
+        self.config = config or WorldConfig()
+        self._sim = None
+        self._scene = None
+        self._goal_sensors: dict[tuple[int, int, float], tuple[str, str, str]] = {}
+        self._episode = None
+        self._goal = None
+        self._goal_image = None
+        self._steps = 0
+        self._stopped = False
+
+    # --- simulator ---------------------------------------------------------------------
+    def _scene_path(self, scene_id: str) -> str:
+        p = Path(scene_id)
+        return str(p if p.is_absolute() else self.scenes_dir / p)
+
+    def _dataset_config(self, episode) -> str:
+        cfg = self.scene_dataset_config or episode.extra.get("scene_dataset_config") or "default"
+        if cfg == "default" or Path(cfg).is_absolute() or Path(cfg).exists():
+            return str(cfg)
+        # habitat-lab writes './data/scene_datasets/...'; resolve against scenes_dir
+        name = str(cfg).split("scene_datasets/", 1)[-1]
+        return str(self.scenes_dir / name)
+
+    def _camera(self, uuid: str, kind, hw: tuple[int, int], hfov: float):
+        hs = self._hs
+        spec = hs.CameraSensorSpec()
+        spec.uuid = uuid
+        spec.sensor_type = kind
+        spec.sensor_subtype = hs.SensorSubType.PINHOLE
+        spec.resolution = [int(hw[0]), int(hw[1])]
+        spec.hfov = float(hfov)
+        spec.position = [0.0, self.config.camera_height_m, 0.0]
+        return spec
+
+    def _make_sim(self, episode) -> None:
+        hs, c = self._hs, self.config
+        if self._sim is not None:
+            self._sim.close()
+            self._goal_sensors = {}
+        sim_cfg = hs.SimulatorConfiguration()
+        sim_cfg.scene_id = self._scene_path(episode.scene_id)
+        sim_cfg.scene_dataset_config_file = self._dataset_config(episode)
+        sim_cfg.gpu_device_id = 0 if _has_gpu() else -1
+        sim_cfg.enable_physics = False
+        sim_cfg.allow_sliding = False  # habitat-lab's instance-image-nav benchmark setting
+        hw = (c.height_px, c.width_px)
+        st = hs.SensorType
+        agent_cfg = hs.agent.AgentConfiguration(
+            height=c.agent_height_m,
+            radius=c.agent_radius_m,
+            sensor_specifications=[
+                self._camera("rgb", st.COLOR, hw, c.hfov_deg),
+                self._camera("depth", st.DEPTH, hw, c.hfov_deg),
+                self._camera("semantic", st.SEMANTIC, hw, c.hfov_deg),
+            ],
+            action_space={
+                "move_forward": hs.agent.ActionSpec(
+                    "move_forward", hs.agent.ActuationSpec(amount=c.forward_step_m)
+                ),
+                "turn_left": hs.agent.ActionSpec(
+                    "turn_left", hs.agent.ActuationSpec(amount=c.turn_angle_deg)
+                ),
+                "turn_right": hs.agent.ActionSpec(
+                    "turn_right", hs.agent.ActuationSpec(amount=c.turn_angle_deg)
+                ),
+            },
+        )
+        self._sim = hs.Simulator(hs.Configuration(sim_cfg, [agent_cfg]))
+        self._scene = episode.scene_id
+
+    def _goal_uuids(self, hw: tuple[int, int], hfov: float) -> tuple[str, str, str]:
+        key = (int(hw[0]), int(hw[1]), float(hfov))
+        if key not in self._goal_sensors:
+            st = self._hs.SensorType
+            n = len(self._goal_sensors)
+            uuids = (f"goal_rgb_{n}", f"goal_depth_{n}", f"goal_semantic_{n}")
+            for uuid, kind in zip(uuids, (st.COLOR, st.DEPTH, st.SEMANTIC)):
+                self._sim.add_sensor(self._camera(uuid, kind, hw, hfov), 0)
+            self._goal_sensors[key] = uuids
+        return self._goal_sensors[key]
+
+    def _render_goal(self, params) -> GoalImage:
+        """Render the image goal ``params`` (an :class:`ImageGoal`) from its own camera."""
+        from habitat_sim.agent import AgentState, SixDOFPose
+        from habitat_sim.utils.common import quat_from_coeffs
+
+        uuids = self._goal_uuids(params.image_dimensions, params.hfov)
+        agent = self._sim.get_agent(0)
+        state = agent.get_state()
+        pose = SixDOFPose(
+            position=np.asarray(params.position, dtype=np.float32),
+            rotation=quat_from_coeffs(np.asarray(params.rotation, dtype=np.float64)),
+        )
+        sensor_states = dict(state.sensor_states)
+        sensor_states.update({u: pose for u in uuids})
+        agent.set_state(
+            AgentState(state.position, state.rotation, sensor_states=sensor_states),
+            infer_sensor_states=False,
+        )
+        obs = self._sim.get_sensor_observations()
+        agent.set_state(AgentState(state.position, state.rotation))
+        return GoalImage(
+            rgb=np.ascontiguousarray(obs[uuids[0]][..., :3], dtype=np.uint8),
+            depth=np.asarray(obs[uuids[1]], dtype=np.float32),
+            instance_ids=np.asarray(obs[uuids[2]]).astype(np.int32),
+            hfov_deg=float(params.hfov),
+        )
+
+    # --- World interface ---------------------------------------------------------------
+    def _observe(self, obs: dict, collided: bool) -> Observation:
+        st = self._sim.get_agent(0).get_state()
+        rot = st.rotation
+        yaw = quaternion_to_yaw([rot.x, rot.y, rot.z, rot.w])
+        ep = self._episode
+        return Observation(
+            rgb=np.ascontiguousarray(obs["rgb"][..., :3], dtype=np.uint8),
+            depth=np.asarray(obs["depth"], dtype=np.float32),
+            instance_ids=np.asarray(obs["semantic"]).astype(np.int32),
+            pose=episode_pose(st.position, yaw, ep.start_position, ep.start_yaw),
+            goal=self._goal_image,
+            collided=bool(collided),
+            step=self._steps,
+        )
+
+    def reset(self, episode) -> Observation:
+        """Load the episode's scene if needed, place the agent, render the goal image."""
+        from habitat_sim.agent import AgentState
+        from habitat_sim.utils.common import quat_from_coeffs
+
+        if self._sim is None or episode.scene_id != self._scene:
+            self._make_sim(episode)
+        self._episode = episode
+        self._goal = self.dataset.goal_of(episode)
+        self._steps = 0
+        self._stopped = False
+        agent = self._sim.get_agent(0)
+        agent.set_state(
+            AgentState(
+                np.asarray(episode.start_position, dtype=np.float32),
+                quat_from_coeffs(np.asarray(episode.start_rotation, dtype=np.float64)),
+            )
+        )
+        self._goal_image = self._render_goal(self._goal.image_goals[episode.goal_image_id])
+        return self._observe(self._sim.get_sensor_observations(), False)
+
+    def step(self, action: int) -> Observation:
+        """Apply one :class:`~t2nav.worlds.base.Action`."""
+        if self._episode is None:
+            raise ValueError("step: call reset(episode) first")
+        if self.episode_over:
+            raise ValueError("step: the episode is over (STOP called or step budget spent)")
+        a = Action(int(action))
+        self._steps += 1
+        if a == Action.STOP:
+            self._stopped = True
+            return self._observe(self._sim.get_sensor_observations(), False)
+        name = {Action.MOVE_FORWARD: "move_forward", Action.TURN_LEFT: "turn_left"}.get(
+            a, "turn_right"
+        )
+        obs = self._sim.step(name)
+        return self._observe(obs, bool(obs.get("collided", False)))
+
+    @property
+    def episode_over(self) -> bool:
+        """True after STOP or when ``config.max_steps`` actions were taken."""
+        return self._stopped or self._steps >= self.config.max_steps
+
+    def agent_position(self) -> np.ndarray:
+        """World position (3,) in metres."""
+        return np.asarray(self._sim.get_agent(0).get_state().position, dtype=float)
+
+    def geodesic_distance_to_goal(self, position: np.ndarray | None = None) -> float:
+        """Navmesh geodesic distance (m) to the nearest view point of the goal; inf if none."""
+        path = self._hs.MultiGoalShortestPath()
+        start = self.agent_position() if position is None else np.asarray(position, float)
+        path.requested_start = np.asarray(start, dtype=np.float32)
+        path.requested_ends = [
+            np.asarray(v.agent_state.position, dtype=np.float32) for v in self._goal.view_points
+        ]
+        found = self._sim.pathfinder.find_path(path)
+        return float(path.geodesic_distance) if found else float("inf")
+
+    def is_navigable(self, position) -> bool:
+        """The navmesh's verdict on a world position (3,)."""
+        return bool(self._sim.pathfinder.is_navigable(np.asarray(position, dtype=np.float32)))
+
+    def close(self) -> None:
+        """Release the simulator."""
+        if self._sim is not None:
+            self._sim.close()
+            self._sim = None
