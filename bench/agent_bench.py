@@ -1,0 +1,124 @@
+"""Agent speed: steps per second with world rendering, and where the time goes.
+
+Runs ``ci`` episodes in the embedded MiniWorld houses at the default resolution (160 x 120)
+with each configuration, and, as the in-run baseline, the same world driven by a fixed
+scripted policy (render + physics only). Prints medians over episodes of
+
+- steps/s of the whole loop (world + agent), the number the 20 steps/s goal refers to;
+- milliseconds per step of the world and of each agent part (perception, mapping, scene graph
+  incl. feature encoding, matching, memory / TeRM, loops / TSLC, frontiers, planning);
+- the ratio of each configuration's time per step to the world-only baseline.
+
+Usage: ``.venv/bin/python bench/agent_bench.py [--quick] [--episodes N] [--max-steps N]``.
+The machine has 2 cores shared with other jobs: say so when quoting the numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from dataclasses import replace
+from pathlib import Path
+
+PARTS = (
+    "perception",
+    "mapping",
+    "scene_graph",
+    "matching",
+    "memory",
+    "loops",
+    "frontiers",
+    "planning",
+)
+
+
+def world_only(world, episodes, max_steps):
+    """Steps/s of the world alone under a fixed turn/forward script."""
+    rates = []
+    for ep in episodes:
+        world.reset(ep)
+        n, t0 = 0, time.perf_counter()
+        while not world.episode_over and n < max_steps:
+            world.step(1 if n % 4 else 2)
+            n += 1
+        rates.append(n / (time.perf_counter() - t0))
+    return rates
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="2 episodes, 120 steps")
+    ap.add_argument("--episodes", type=int, default=6)
+    ap.add_argument("--max-steps", type=int, default=300)
+    ap.add_argument("--configs", default="baseline,full")
+    ap.add_argument("--out", default=None, help="JSON with the raw numbers")
+    args = ap.parse_args(argv)
+    n_ep, max_steps = (2, 120) if args.quick else (args.episodes, args.max_steps)
+
+    from t2nav.agent import AgentConfig, T2NavAgent, run_episode
+    from t2nav.agent.encoders import make_encoder
+    from t2nav.worlds.config import WorldConfig
+    from t2nav.worlds.episodes import load_split
+    from t2nav.worlds.minihouse import MiniHouseWorld
+
+    wc = replace(WorldConfig(), max_steps=max_steps)
+    ds = load_split(None, "ci")
+    episodes = ds.episodes[:n_ep]
+    world = MiniHouseWorld(wc)
+    for ep in episodes:  # build every scene's renderer before timing
+        world.reset(ep)
+    encoder = make_encoder(AgentConfig().encoder)
+    base_rates = world_only(world, episodes, max_steps)
+    base_ms = 1000.0 / statistics.median(base_rates)
+    rows = {}
+    for name in args.configs.split(","):
+        cfg = AgentConfig.ablation(name)
+        per = {k: [] for k in ("sps", "world", *PARTS)}
+        for ep in episodes:
+            agent = T2NavAgent(cfg, wc, encoder=encoder)
+            out = run_episode(world, ep, agent, seed=0)
+            n = max(out["timings"]["steps"], 1)
+            per["sps"].append(out["timings"]["steps_per_s"])
+            per["world"].append(1000.0 * out["timings"]["world_s"] / n)
+            for k in PARTS:
+                per[k].append(1000.0 * out["log"]["timings"][k] / n)
+        rows[name] = {k: statistics.median(v) for k, v in per.items()}
+    world.close()
+
+    print(
+        f"agent_bench: {n_ep} ci episodes, <= {max_steps} steps, {wc.width_px}x{wc.height_px}"
+        " px, 2 shared cores"
+    )
+    print(
+        f"world only (scripted policy): {statistics.median(base_rates):6.1f} steps/s "
+        f"({base_ms:.1f} ms/step) = baseline of the ratios"
+    )
+    head = f"{'part (ms/step, median)':<24}" + "".join(f"{n:>12}" for n in rows)
+    print(head)
+    print("-" * len(head))
+    for k in ("world", *PARTS):
+        print(f"{k:<24}" + "".join(f"{rows[n][k]:12.2f}" for n in rows))
+    tot = {n: 1000.0 / rows[n]["sps"] for n in rows}
+    print(f"{'total ms/step':<24}" + "".join(f"{tot[n]:12.2f}" for n in rows))
+    print(f"{'steps/s (median)':<24}" + "".join(f"{rows[n]['sps']:12.1f}" for n in rows))
+    print(f"{'ratio to world only':<24}" + "".join(f"{tot[n] / base_ms:12.2f}" for n in rows))
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(
+            json.dumps({"world_only_sps": base_rates, "rows": rows}, indent=1)
+        )
+    ok = all(rows[n]["sps"] >= 20.0 for n in rows)
+    print(
+        "goal >= 20 steps/s:",
+        "met" if ok else "NOT met",
+        "(",
+        ", ".join(f"{n} {rows[n]['sps']:.1f}" for n in rows),
+        ")",
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

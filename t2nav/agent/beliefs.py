@@ -1,0 +1,147 @@
+"""TeRM in the loop: candidate beliefs that accumulate along temporal edges.
+
+Every step the goal-category objects seen in the frame form a snapshot (position from this
+frame's depth, the node's cached feature, label) for :class:`t2nav.memory.TemporalGraphMemory`,
+and each gets a per-view match score from :mod:`t2nav.agent.matching`.
+
+- **TeRM on** (``use_term``): a candidate's belief is the evidence-weighted mean of its per-view
+  scores along its track, ``b_t = (m * b_{t-1} + s_t) / (m + 1)`` with the carried mass
+  ``m = w_edge * mass_{t-1}`` and ``w_edge = gamma * exp(-lam * ||f_i - f_j||)`` the weight of
+  the temporal edge that continues the track. An edge needs ``sim > tau`` (label and position
+  agree), so a view that places the object elsewhere or a different-looking crop carries
+  little of the old belief; one misleading view moves the belief by at most ``1 / (m + 1)``.
+  Tracks that break (the object left the view) resume from the scene-graph node's last belief
+  with its mass decayed by ``gamma ** gap``: the scene graph's merge is the long-range link,
+  TeRM's edges the short-range one.
+- **TeRM off** (the baseline, UniGoal-like): the belief is the latest per-view score.
+- **Velocity.** ``predicted_xy`` extrapolates ``p + k v`` with TeRM's track velocity (span 5
+  snapshots) only when the speed exceeds ``min_speed_m_per_step`` (5 cm per step): in a
+  static house depth noise alone gives small non-zero velocities, and extrapolating them
+  would drag the target off a still object.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from t2nav.memory.config import TeRMConfig
+from t2nav.memory.snapshot import make_snapshot
+from t2nav.memory.temporal import TemporalGraphMemory
+
+__all__ = ["CandidateBeliefs"]
+
+
+class CandidateBeliefs:
+    """Per-candidate beliefs, with or without TeRM.
+
+    Parameters
+    ----------
+    use_term : bool
+    config : TeRMConfig
+    min_speed_m_per_step : float, velocity gate for prediction
+
+    Introduced in notebook 04.
+    """
+
+    def __init__(
+        self, use_term: bool, config: TeRMConfig | None = None, min_speed_m_per_step: float = 0.05
+    ) -> None:
+        self.use_term = bool(use_term)
+        self.config = config if config is not None else TeRMConfig()
+        self.min_speed = float(min_speed_m_per_step)
+        self.reset()
+
+    def reset(self) -> None:
+        self.memory = TemporalGraphMemory.from_config(self.config) if self.use_term else None
+        self._node: dict[int, tuple[float, float, int]] = {}  # node -> (belief, mass, step)
+        self._track: dict[int, tuple[float, float]] = {}  # TeRM track -> (belief, mass)
+        self._node_track: dict[int, int] = {}
+        self._last_keys: list[int] = []
+        self.last_update: dict = {}
+
+    def belief(self, node_id: int, default: float | None = None):
+        v = self._node.get(node_id)
+        return default if v is None else v[0]
+
+    def beliefs(self) -> dict[int, float]:
+        return {k: v[0] for k, v in self._node.items()}
+
+    def mass(self, node_id: int) -> float:
+        v = self._node.get(node_id)
+        return 0.0 if v is None else v[1]
+
+    def update(self, step: int, observations) -> dict[int, float]:
+        """Fold one step's per-view scores in.
+
+        Parameters
+        ----------
+        step : int
+        observations : list of (node_id, position (3,), feature (d,) or None, label, score)
+
+        Returns
+        -------
+        dict node_id -> belief for the observed nodes.
+        """
+        out: dict[int, float] = {}
+        if not self.use_term:
+            for nid, _, _, _, s in observations:
+                self._node[nid] = (float(s), 1.0, step)
+                out[nid] = float(s)
+            self.last_update = {"observed": sorted(out)}
+            return out
+        obs = [o for o in observations if o[2] is not None]
+        links: dict[int, float] = {}
+        tracks: dict[int, int] = {}
+        if obs:
+            g = make_snapshot(
+                np.array([o[1] for o in obs], dtype=np.float64),
+                np.array([o[2] for o in obs], dtype=np.float32),
+                [o[3] for o in obs],
+                ids=[o[0] for o in obs],
+            )
+            res = self.memory.add(g, t=float(step))
+            wmap = {(int(a), int(b)): float(w) for (a, b), w in zip(res["edges"], res["weight"])}
+            for j, o in enumerate(obs):
+                tracks[o[0]] = int(res["track"][j])
+                p = int(res["prev"][j])
+                links[o[0]] = wmap.get((p, j), 0.0) if p >= 0 else -1.0
+        gamma = self.config.gamma
+        for nid, _, _, _, s in observations:
+            s = float(s)
+            w = links.get(nid, -1.0)
+            tid = tracks.get(nid)
+            if tid is not None and w >= 0.0 and tid in self._track:
+                b0, m0 = self._track[tid]
+                m = w * m0
+            elif nid in self._node:
+                b0, m0, last = self._node[nid]
+                m = m0 * gamma ** max(step - last, 1)
+            else:
+                b0, m = 0.0, 0.0
+            b = (m * b0 + s) / (m + 1.0)
+            self._node[nid] = (b, m + 1.0, step)
+            if tid is not None:
+                self._track[tid] = (b, m + 1.0)
+                self._node_track[nid] = tid
+            out[nid] = b
+        self.last_update = {
+            "observed": sorted(out),
+            "links": {str(k): round(v, 3) for k, v in sorted(links.items())},
+        }
+        return out
+
+    def predicted_xy(self, node_id: int, position: np.ndarray, k: float) -> np.ndarray:
+        """Where to look for ``node_id`` in ``k`` steps: TeRM's ``p + k v`` when it moves."""
+        pos = np.asarray(position, dtype=np.float64)
+        if not self.use_term or node_id not in self._node_track or len(self.memory) == 0:
+            return pos[:2]
+        tid = self._node_track[node_id]
+        try:
+            v = self.memory.velocity(tid, span=5)
+        except (KeyError, ValueError):
+            return pos[:2]
+        if v is None or float(np.linalg.norm(v[:2])) < self.min_speed:
+            return pos[:2]
+        return pos[:2] + k * np.asarray(v)[:2]

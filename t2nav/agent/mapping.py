@@ -1,0 +1,213 @@
+"""Depth and pose to a global top-down grid of obstacle / free / unknown cells.
+
+The map is a square of ``map_size_m`` (36 m, UniGoal's) at ``cell_m`` (5 cm) centred on the
+episode origin; ``row`` follows episode y, ``col`` episode x (:mod:`t2nav.agent.geometry`).
+
+Choices
+-------
+- **Obstacles from a height band.** A back-projected depth point is an obstacle when its
+  height above the floor lies in ``[obstacle_min_m, obstacle_max_m]`` (5 cm to the agent
+  height + 0.3 m): floor returns below the band are not obstacles, ceilings above it are
+  ignored, so walls, furniture and low objects all block. Obstacles are sticky (the
+  embedded worlds are static; collisions are marked too).
+- **Free space by ray carving, not only floor points.** Per image column (every
+  ``column_stride`` pixels) the free range is the horizontal distance of the nearest
+  obstacle point of that column (or of the farthest floor return when the column sees no
+  obstacle); the fan polygon from the camera through those ranges is marked explored and
+  free. This also clears the floor strip under the camera's lower field of view, which floor
+  points alone never see.
+- Depth is subsampled with ``depth_stride`` (2 px at 160 x 120) for speed; the map is exact
+  enough at 5 cm cells for a 0.25 m forward step.
+- A blocked MOVE_FORWARD marks the cells just in front of the agent as obstacles
+  (:meth:`OccupancyMap.mark_collision`) so the planner routes around what depth missed.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from skimage.draw import polygon as draw_polygon
+
+from t2nav.agent.geometry import camera_points, to_episode_frame
+
+__all__ = ["OccupancyMap"]
+
+
+class OccupancyMap:
+    """Global top-down occupancy grid built from depth and GPS + compass.
+
+    Parameters
+    ----------
+    cell_m : float, metres per cell (5 cm)
+    size_m : float, side of the square map in metres (36 m)
+    camera_height_m : float, camera height above the floor
+    obstacle_min_m, obstacle_max_m : float, height band of obstacle points, metres
+    depth_max_m : float, depth returns beyond this are ignored
+    depth_stride, column_stride : int, pixel subsampling for points and free-space rays
+
+    Attributes
+    ----------
+    obstacle : (N, N) bool, cells holding an obstacle point or a collision
+    explored : (N, N) bool, cells seen (free or obstacle)
+
+    Introduced in notebook 04.
+    """
+
+    def __init__(
+        self,
+        cell_m: float = 0.05,
+        size_m: float = 36.0,
+        camera_height_m: float = 0.88,
+        obstacle_min_m: float = 0.05,
+        obstacle_max_m: float = 1.18,
+        depth_max_m: float = 10.0,
+        depth_stride: int = 2,
+        column_stride: int = 4,
+    ) -> None:
+        if not cell_m > 0:
+            raise ValueError(f"cell_m must be > 0, got {cell_m!r}")
+        if not size_m > 4 * cell_m:
+            raise ValueError(f"size_m must exceed a few cells, got {size_m!r}")
+        if not obstacle_max_m > obstacle_min_m:
+            raise ValueError(
+                f"obstacle_max_m ({obstacle_max_m}) must exceed obstacle_min_m ({obstacle_min_m})"
+            )
+        self.cell_m = float(cell_m)
+        self.n = int(round(size_m / cell_m))
+        self.camera_height_m = float(camera_height_m)
+        self.obstacle_min_m = float(obstacle_min_m)
+        self.obstacle_max_m = float(obstacle_max_m)
+        self.depth_max_m = float(depth_max_m)
+        self.depth_stride = int(depth_stride)
+        self.column_stride = int(column_stride)
+        self.obstacle = np.zeros((self.n, self.n), dtype=bool)
+        self.explored = np.zeros((self.n, self.n), dtype=bool)
+        self._free_seen = np.zeros((self.n, self.n), dtype=bool)
+
+    # ---------------------------------------------------------------- coordinates
+    def to_cell(self, xy) -> tuple[int, int]:
+        """Episode (x, y) in metres to the (row, col) cell holding it (clipped to the map)."""
+        c = self.n // 2
+        col = int(math.floor(float(xy[0]) / self.cell_m)) + c
+        row = int(math.floor(float(xy[1]) / self.cell_m)) + c
+        return min(max(row, 0), self.n - 1), min(max(col, 0), self.n - 1)
+
+    def to_cells(self, xy: np.ndarray) -> np.ndarray:
+        """(n, 2) episode (x, y) metres to (n, 2) int (row, col), clipped to the map."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        c = self.n // 2
+        rc = np.floor(xy[:, ::-1] / self.cell_m).astype(np.int64) + c
+        return np.clip(rc, 0, self.n - 1)
+
+    def to_xy(self, rc) -> np.ndarray:
+        """(row, col) cell(s) to the episode (x, y) of the cell centre(s) in metres."""
+        rc = np.asarray(rc, dtype=np.float64)
+        c = self.n // 2
+        return (rc[..., ::-1] - c + 0.5) * self.cell_m
+
+    # ---------------------------------------------------------------- derived masks
+    @property
+    def free(self) -> np.ndarray:
+        """(N, N) bool: explored and not an obstacle."""
+        return self._free_seen & ~self.obstacle
+
+    @property
+    def unknown(self) -> np.ndarray:
+        """(N, N) bool: never seen."""
+        return ~self.explored
+
+    # ---------------------------------------------------------------- updates
+    def update(self, depth: np.ndarray, pose: np.ndarray, K: np.ndarray) -> None:
+        """Integrate one depth frame taken at ``pose`` (x, y, theta) with intrinsics ``K``.
+
+        Parameters
+        ----------
+        depth : (H, W) float, metres along the optical axis (0 = no return)
+        pose : (3,) float, GPS + compass (m, m, rad)
+        K : (3, 3) pinhole matrix for ``depth``'s shape
+        """
+        depth = np.asarray(depth, dtype=np.float32)
+        if depth.ndim != 2:
+            raise ValueError(f"depth must have shape (H, W), got {depth.shape}")
+        d = np.where(depth > self.depth_max_m, 0.0, depth)
+        pc = camera_points(d, K, stride=self.depth_stride)
+        self._mark_self(pose)
+        if len(pc) == 0:
+            return
+        pts = to_episode_frame(pc, pose, self.camera_height_m)
+        h = pts[:, 2]
+        is_obs = (h >= self.obstacle_min_m) & (h <= self.obstacle_max_m)
+        # free-space fan, one ray per sampled column
+        self._carve(d, pose, K)
+        if is_obs.any():
+            rc = self.to_cells(pts[is_obs, :2])
+            self.obstacle[rc[:, 0], rc[:, 1]] = True
+            self.explored[rc[:, 0], rc[:, 1]] = True
+
+    def _carve(self, depth: np.ndarray, pose: np.ndarray, K: np.ndarray) -> None:
+        H, W = depth.shape
+        cols = np.arange(0, W, self.column_stride)
+        if cols[-1] != W - 1:
+            cols = np.append(cols, W - 1)
+        rows = np.arange(0, H, self.depth_stride)
+        sub = depth[np.ix_(rows, cols)].astype(np.float64)  # (h, c)
+        valid = sub > 0
+        fx, fy, cx, cy = K[0, 0], K[1, 1], K[0, 2], K[1, 2]
+        lat = (cols[None, :] - cx) / fx  # right per unit forward
+        up = -(rows[:, None] - cy) / fy * sub
+        height = self.camera_height_m + up
+        horiz = sub * np.sqrt(1.0 + lat**2)
+        obs = valid & (height >= self.obstacle_min_m) & (height <= self.obstacle_max_m)
+        floor = valid & (height < self.obstacle_min_m)
+        r_obs = np.where(obs, horiz, np.inf).min(axis=0)
+        r_floor = np.where(floor, horiz, 0.0).max(axis=0)
+        rng = np.where(np.isfinite(r_obs), r_obs, r_floor)
+        rng = np.clip(rng - self.cell_m, 0.0, self.depth_max_m)
+        ang = -np.arctan(lat[0])  # positive = to the left
+        th = float(pose[2]) + ang
+        xs = float(pose[0]) + rng * np.cos(th)
+        ys = float(pose[1]) + rng * np.sin(th)
+        c = self.n // 2
+        pr = np.concatenate([[pose[1]], ys]) / self.cell_m + c
+        pcol = np.concatenate([[pose[0]], xs]) / self.cell_m + c
+        rr, cc = draw_polygon(pr, pcol, shape=(self.n, self.n))
+        self._free_seen[rr, cc] = True
+        self.explored[rr, cc] = True
+
+    def _mark_self(self, pose: np.ndarray, radius_m: float = 0.15) -> None:
+        r, c = self.to_cell(pose[:2])
+        k = int(math.ceil(radius_m / self.cell_m))
+        sl = (slice(max(r - k, 0), r + k + 1), slice(max(c - k, 0), c + k + 1))
+        self._free_seen[sl] = True
+        self.explored[sl] = True
+
+    def mark_collision(self, pose: np.ndarray, ahead_m: float = 0.2, width_m: float = 0.2):
+        """Mark an obstacle patch ``ahead_m`` in front of the agent (after a blocked step)."""
+        th = float(pose[2])
+        c, s = math.cos(th), math.sin(th)
+        cells = []
+        for a in np.linspace(-width_m / 2, width_m / 2, 5):
+            for f in (ahead_m, ahead_m + self.cell_m):
+                x = pose[0] + f * c - a * s
+                y = pose[1] + f * s + a * c
+                cells.append((x, y))
+        rc = self.to_cells(np.array(cells))
+        self.obstacle[rc[:, 0], rc[:, 1]] = True
+        self.explored[rc[:, 0], rc[:, 1]] = True
+
+    def bbox(self, margin_cells: int = 20, extra_xy: np.ndarray | None = None):
+        """Row/col slices of the explored area (plus ``extra_xy`` points) padded by a margin."""
+        rows = np.flatnonzero(self.explored.any(axis=1))
+        cols = np.flatnonzero(self.explored.any(axis=0))
+        r0, r1 = (rows[0], rows[-1]) if len(rows) else (self.n // 2, self.n // 2)
+        c0, c1 = (cols[0], cols[-1]) if len(cols) else (self.n // 2, self.n // 2)
+        if extra_xy is not None and len(extra_xy):
+            rc = self.to_cells(extra_xy)
+            r0, r1 = min(r0, rc[:, 0].min()), max(r1, rc[:, 0].max())
+            c0, c1 = min(c0, rc[:, 1].min()), max(c1, rc[:, 1].max())
+        r0, c0 = max(r0 - margin_cells, 0), max(c0 - margin_cells, 0)
+        r1, c1 = min(r1 + margin_cells + 1, self.n), min(c1 + margin_cells + 1, self.n)
+        return slice(int(r0), int(r1)), slice(int(c0), int(c1))

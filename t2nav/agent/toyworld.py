@@ -1,0 +1,301 @@
+"""A tiny 2.5-D ray-cast world for testing the agent without MiniWorld or OpenGL.
+
+Walls come from a boolean occupancy grid (2.5 m high), objects are coloured vertical
+cylinders with an id and a category. Rendering casts one ray per image column through the
+grid and the cylinders and fills each pixel with the first surface its elevation meets
+(object, wall, floor or ceiling), giving RGB, metric depth along the optical axis and an
+exact id image at any size and HFOV, in a few milliseconds at 160 x 120.
+
+It implements :class:`t2nav.worlds.base.World` with the same motion model as the embedded
+houses (forward 0.25 m, turns of 30 deg, 0.10 m agent radius, STOP ends the episode), the
+GPS + compass pose of :mod:`t2nav.worlds.base` and ``observation.info["instance_categories"]``.
+World positions are ``[x, 0, y]`` (y up, the plan's (x, y) on the ground plane). The geodesic
+distance is exact on the 5 cm plan (MCP_Geometric) to the goal's view cells (free cells
+within 1.0 m of the object).
+
+Not a benchmark: it exists so unit tests, the permutation test and CI can drive the full
+agent end to end in seconds.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import ndimage
+from skimage.graph import MCP_Geometric
+
+from t2nav.worlds.base import Action, GoalImage, Observation
+from t2nav.worlds.config import WorldConfig
+
+__all__ = ["ToyEpisode", "ToyObject", "ToyWorld", "two_room_world"]
+
+WALL_H = 2.5
+
+
+@dataclass
+class ToyObject:
+    """A cylinder: id (>= 1), category, centre (x, y) m, radius m, height m, RGB colour.
+
+    Introduced in notebook 04.
+    """
+
+    oid: int
+    category: str
+    xy: tuple[float, float]
+    radius: float
+    height: float
+    color: tuple[int, int, int]
+
+
+@dataclass
+class ToyEpisode:
+    """Start pose (x, y, yaw rad), goal object id and the goal camera pose (x, y, yaw).
+
+    Introduced in notebook 04.
+    """
+
+    episode_id: str
+    start: tuple[float, float, float]
+    goal_object_id: int
+    goal_view: tuple[float, float, float]
+    object_category: str = ""
+    info: dict = field(default_factory=dict)
+
+
+class ToyWorld:
+    """Ray-cast world over a wall grid ``walls[row, col]`` (row = y, col = x, 5 cm cells).
+
+    Introduced in notebook 04.
+    """
+
+    def __init__(
+        self,
+        walls: np.ndarray,
+        objects: list[ToyObject],
+        cell_m: float = 0.05,
+        config: WorldConfig | None = None,
+    ) -> None:
+        self.walls = np.asarray(walls, dtype=bool)
+        self.objects = list(objects)
+        self.cell_m = float(cell_m)
+        self.config = config if config is not None else WorldConfig()
+        self._over = True
+        self._free = None
+
+    # ---------------------------------------------------------------- rendering
+    def render(self, x: float, y: float, yaw: float, width=None, height=None, hfov=None):
+        """(rgb (H, W, 3) uint8, depth (H, W) float32 m, ids (H, W) int32) from a pose."""
+        cfg = self.config
+        W = int(width or cfg.width_px)
+        H = int(height or cfg.height_px)
+        hf = math.radians(hfov or cfg.hfov_deg)
+        f = (W / 2.0) / math.tan(hf / 2.0)
+        u = np.arange(W)
+        lat = (u - (W - 1) / 2.0) / f  # right per unit forward
+        ang = yaw - np.arctan(lat)
+        dx, dy = np.cos(ang), np.sin(ang)
+        s_u = np.sqrt(1.0 + lat**2)  # horizontal distance per unit forward
+        # walls: march
+        ts = np.arange(0.02, cfg.depth_max_m, 0.02)
+        px = x + dx[:, None] * ts[None, :]
+        py = y + dy[:, None] * ts[None, :]
+        col = np.floor(px / self.cell_m).astype(int)
+        row = np.floor(py / self.cell_m).astype(int)
+        inside = (row >= 0) & (row < self.walls.shape[0]) & (col >= 0) & (col < self.walls.shape[1])
+        hit = ~inside
+        hit[inside] = self.walls[row[inside], col[inside]]
+        first = np.where(hit.any(axis=1), hit.argmax(axis=1), len(ts) - 1)
+        r_wall = ts[first]
+        # objects: ray-circle intersections per column
+        n = len(self.objects)
+        r_obj = np.full((n, W), np.inf)
+        for k, o in enumerate(self.objects):
+            ox, oy = o.xy[0] - x, o.xy[1] - y
+            b = ox * dx + oy * dy
+            c = ox * ox + oy * oy - o.radius**2
+            disc = b * b - c
+            ok = disc >= 0
+            t = np.where(ok, b - np.sqrt(np.maximum(disc, 0)), np.inf)
+            t = np.where(t > 0.01, t, np.inf)
+            r_obj[k] = t
+        v = np.arange(H)
+        e = -(v - (H - 1) / 2.0) / f  # height gain per unit forward
+        cam = cfg.camera_height_m
+        depth = np.zeros((H, W), np.float32)
+        ids = np.zeros((H, W), np.int32)
+        rgb = np.zeros((H, W, 3), np.uint8)
+        # background: wall / floor / ceiling
+        fwd_wall = r_wall / s_u
+        h_wall = cam + e[:, None] * fwd_wall[None, :]
+        with np.errstate(divide="ignore"):
+            fwd_floor = np.where(e < 0, cam / -e, np.inf)[:, None] * np.ones((1, W))
+            fwd_ceil = np.where(e > 0, (WALL_H - cam) / e, np.inf)[:, None] * np.ones((1, W))
+        is_wall = (h_wall >= 0) & (h_wall <= WALL_H)
+        d_bg = np.where(is_wall, fwd_wall[None, :], np.minimum(fwd_floor, fwd_ceil))
+        depth[:] = d_bg
+        stripe = ((np.floor((x + dx * r_wall) * 4) + np.floor((y + dy * r_wall) * 4)) % 2)[None, :]
+        wall_col = np.where(stripe > 0, 185, 160).astype(np.uint8)
+        rgb[..., 0] = np.where(is_wall, wall_col, np.where(fwd_floor < fwd_ceil, 120, 220))
+        rgb[..., 1] = np.where(is_wall, wall_col, np.where(fwd_floor < fwd_ceil, 90, 220))
+        rgb[..., 2] = np.where(is_wall, wall_col - 10, np.where(fwd_floor < fwd_ceil, 60, 225))
+        # objects, far to near so nearer ones overwrite
+        order = np.argsort(-np.where(np.isfinite(r_obj), r_obj, 1e9).min(axis=1)) if n else []
+        for k in order:
+            o = self.objects[k]
+            fwd = r_obj[k] / s_u
+            hh = cam + e[:, None] * fwd[None, :]
+            m = (hh >= 0) & (hh <= o.height) & np.isfinite(fwd)[None, :] & (fwd[None, :] < depth)
+            depth[m] = np.broadcast_to(fwd[None, :], (H, W))[m]
+            ids[m] = o.oid
+            shade = np.clip(1.0 - 0.04 * np.broadcast_to(fwd[None, :], (H, W))[m], 0.5, 1.0)
+            rgb[m] = (np.array(o.color)[None, :] * shade[:, None]).astype(np.uint8)
+        depth = np.where(depth > cfg.depth_max_m, 0.0, depth).astype(np.float32)
+        return rgb, depth, ids
+
+    # ---------------------------------------------------------------- World API
+    def _blocked(self, x: float, y: float) -> bool:
+        r = self.config.agent_radius_m
+        k = int(math.ceil(r / self.cell_m))
+        row, col = int(y // self.cell_m), int(x // self.cell_m)
+        r0, c0 = max(row - k, 0), max(col - k, 0)
+        if (
+            row - k < 0
+            or col - k < 0
+            or row + k >= self.walls.shape[0]
+            or col + k >= self.walls.shape[1]
+        ):
+            return True
+        if self.walls[r0 : row + k + 1, c0 : col + k + 1].any():
+            return True
+        return any(math.hypot(x - o.xy[0], y - o.xy[1]) < o.radius + r for o in self.objects)
+
+    def _observe(self, collided: bool = False) -> Observation:
+        x, y, yaw = self._state
+        rgb, depth, ids = self.render(x, y, yaw)
+        sx, sy, syaw = self._ep.start
+        dx, dy = x - sx, y - sy
+        c, s = math.cos(syaw), math.sin(syaw)
+        pose = np.array(
+            [dx * c + dy * s, -dx * s + dy * c, (yaw - syaw + math.pi) % (2 * math.pi) - math.pi]
+        )
+        info = {"instance_categories": {o.oid: o.category for o in self.objects}}
+        return Observation(rgb, depth, ids, pose, self._goal, collided, self._steps, info)
+
+    def reset(self, episode: ToyEpisode) -> Observation:
+        self._ep = episode
+        self._state = list(episode.start)
+        self._steps = 0
+        self._over = False
+        gx, gy, gyaw = episode.goal_view
+        grgb, gdepth, gids = self.render(gx, gy, gyaw)
+        self._goal = GoalImage(grgb, gdepth, gids, self.config.hfov_deg)
+        self._field = None
+        return self._observe()
+
+    def step(self, action: int) -> Observation:
+        if self._over:
+            raise ValueError("episode is over; call reset")
+        a = Action(int(action))
+        collided = False
+        if a == Action.STOP:
+            self._over = True
+        elif a == Action.MOVE_FORWARD:
+            x, y, yaw = self._state
+            nx_, ny_ = (
+                x + self.config.forward_step_m * math.cos(yaw),
+                y + self.config.forward_step_m * math.sin(yaw),
+            )
+            if self._blocked(nx_, ny_):
+                collided = True
+            else:
+                self._state[0], self._state[1] = nx_, ny_
+        else:
+            turn = math.radians(self.config.turn_angle_deg) * (1 if a == Action.TURN_LEFT else -1)
+            self._state[2] = (self._state[2] + turn + math.pi) % (2 * math.pi) - math.pi
+        self._steps += 1
+        if self._steps >= self.config.max_steps:
+            self._over = True
+        return self._observe(collided)
+
+    @property
+    def episode_over(self) -> bool:
+        return self._over
+
+    def agent_position(self) -> np.ndarray:
+        return np.array([self._state[0], 0.0, self._state[1]])
+
+    def free_grid(self) -> np.ndarray:
+        """(H, W) bool, cells where the agent centre may stand."""
+        if self._free is None:
+            occ = self.walls.copy()
+            yy, xx = np.mgrid[: occ.shape[0], : occ.shape[1]]
+            cx, cy = (xx + 0.5) * self.cell_m, (yy + 0.5) * self.cell_m
+            for o in self.objects:
+                occ |= np.hypot(cx - o.xy[0], cy - o.xy[1]) < o.radius
+            k = int(math.ceil(self.config.agent_radius_m / self.cell_m))
+            st = np.ones((2 * k + 1, 2 * k + 1), bool)
+            self._free = ~ndimage.binary_dilation(occ, structure=st)
+        return self._free
+
+    def geodesic_distance_to_goal(self, position=None) -> float:
+        if self._field is None:
+            free = self.free_grid()
+            o = next(o for o in self.objects if o.oid == self._ep.goal_object_id)
+            yy, xx = np.mgrid[: free.shape[0], : free.shape[1]]
+            cx, cy = (xx + 0.5) * self.cell_m, (yy + 0.5) * self.cell_m
+            view = free & (np.hypot(cx - o.xy[0], cy - o.xy[1]) <= 1.0)
+            cost = np.where(free, 1.0, np.inf)
+            cum, _ = MCP_Geometric(cost, fully_connected=True).find_costs(
+                list(zip(*np.nonzero(view)))
+            )
+            self._field = cum * self.cell_m
+        p = self.agent_position() if position is None else np.asarray(position, float)
+        r, c = int(p[2] // self.cell_m), int(p[0] // self.cell_m)
+        if not (0 <= r < self._field.shape[0] and 0 <= c < self._field.shape[1]):
+            return math.inf
+        v = float(self._field[r, c])
+        return v if np.isfinite(v) else math.inf
+
+    def close(self) -> None:
+        pass
+
+
+def two_room_world(config: WorldConfig | None = None, permute_ids=None) -> tuple[ToyWorld, list]:
+    """Two rooms (4 m x 4 m each) joined by a 1 m door, two same-category chairs (red, blue),
+    a table and a plant; returns the world and two episodes (goal: the blue chair).
+
+    ``permute_ids`` maps each object id to another positive id (for the permutation test).
+
+    Introduced in notebook 04.
+    """
+    cell = 0.05
+    H, W = int(4.4 / cell), int(8.4 / cell)
+    walls = np.zeros((H, W), bool)
+    t = 4  # 0.2 m walls
+    walls[:t], walls[-t:], walls[:, :t], walls[:, -t:] = True, True, True, True
+    mid = W // 2
+    walls[:, mid - 2 : mid + 2] = True
+    door = slice(int(1.7 / cell), int(2.7 / cell))
+    walls[door, mid - 2 : mid + 2] = False
+    objs = [
+        ToyObject(1, "chair", (1.0, 1.0), 0.25, 0.9, (200, 30, 30)),
+        ToyObject(2, "table", (1.2, 3.3), 0.4, 0.75, (120, 80, 40)),
+        ToyObject(3, "chair", (7.2, 3.3), 0.25, 0.9, (30, 60, 200)),
+        ToyObject(4, "plant", (6.6, 3.6), 0.2, 1.1, (40, 160, 40)),
+        ToyObject(5, "barrel", (7.4, 0.9), 0.3, 0.8, (200, 160, 30)),
+    ]
+    if permute_ids is not None:
+        for o in objs:
+            o.oid = int(permute_ids[o.oid])
+    goal_id = objs[2].oid
+    eps = [
+        ToyEpisode("toy-0", (1.5, 2.2, 0.0), goal_id, (5.9, 2.6, math.radians(20)), "chair"),
+        ToyEpisode(
+            "toy-1", (2.5, 1.0, math.pi / 2), goal_id, (5.9, 2.6, math.radians(20)), "chair"
+        ),
+    ]
+    return ToyWorld(walls, objs, cell, config), eps

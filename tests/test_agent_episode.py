@@ -1,0 +1,110 @@
+"""End to end: the agent in the toy ray-cast world (always) and on the ci split (MiniWorld)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+
+import numpy as np
+import pytest
+
+from t2nav.agent import ABLATIONS, Agent, AgentConfig, T2NavAgent, run_episode
+from t2nav.agent.toyworld import two_room_world
+from t2nav.evaluation import metrics as M
+
+
+def agent(name="full", **kw):
+    world, eps = two_room_world(**kw)
+    return T2NavAgent(AgentConfig.ablation(name, encoder="histogram"), world.config), world, eps
+
+
+def test_protocol_and_success_in_toy_world():
+    ag, world, eps = agent("full")
+    assert isinstance(ag, Agent)
+    out = run_episode(world, eps[0], ag, seed=0)
+    assert out["stopped"] and out["actions"][-1] == 0
+    assert len(out["positions"]) == len(out["actions"]) + 1
+    d = world.geodesic_distance_to_goal()
+    assert d < 1.0
+    pos = np.asarray(out["positions"])
+    m = M.episode_metrics(pos, out["stopped"], d, world.geodesic_distance_to_goal(pos[0]))
+    assert m["success@1.0m"] == 1.0 and 0.0 < m["spl@1.0m"] <= 1.0
+    log = out["log"]
+    json.dumps(log)  # JSON-serialisable
+    step = log["steps"][-1]
+    for key in ("pose", "action", "stage", "subgoal", "beliefs", "target", "ms"):
+        assert key in step
+    assert len(step["ms"]) == 7 and all(v >= 0 for v in step["ms"])  # per-part ms this step
+    assert set(log["timings"]) >= {"perception", "mapping", "planning", "loops", "memory"}
+    assert out["timings"]["steps"] == len(out["actions"])
+
+
+@pytest.mark.parametrize("name", ABLATIONS)
+def test_every_ablation_runs_the_same_code_path(name):
+    ag, world, eps = agent(name)
+    out = run_episode(world, eps[1], ag, seed=0)
+    cfg = out["log"]["config"]
+    assert cfg["use_term"] == (name in ("term", "full"))
+    assert cfg["use_tslc"] == (name in ("tslc", "full"))
+    assert out["stopped"] and world.geodesic_distance_to_goal() < 1.0
+
+
+def test_deterministic_given_seed_and_config():
+    a1, w1, e1 = agent("full")
+    a2, w2, e2 = agent("full")
+    o1 = run_episode(w1, e1[0], a1, seed=3)
+    o2 = run_episode(w2, e2[0], a2, seed=3)
+    assert o1["actions"] == o2["actions"]
+    assert o1["positions"] == o2["positions"]
+
+
+def test_permuting_world_ids_gives_identical_actions():
+    perm = {1: 41, 2: 7, 3: 300, 4: 12, 5: 2}
+    a1, w1, e1 = agent("full")
+    a2, w2, e2 = agent("full", permute_ids=perm)
+    o1 = run_episode(w1, e1[0], a1, seed=0)
+    o2 = run_episode(w2, e2[0], a2, seed=0)
+    assert o1["actions"] == o2["actions"]
+    assert o1["log"]["steps"][-1]["beliefs"] == o2["log"]["steps"][-1]["beliefs"]
+    # and no world id appears in what the agent logged about its scene graph
+    nodes = o2["log"]["scene_graph"]["nodes"]
+    assert sorted(n["id"] for n in nodes) == list(range(len(nodes)))
+
+
+def test_reset_needs_the_category_table():
+    ag, world, eps = agent("baseline")
+    obs = world.reset(eps[0])
+    obs.info.clear()
+    with pytest.raises(ValueError, match="instance_categories"):
+        ag.reset(obs)
+
+
+@pytest.mark.slow
+def test_ci_episodes_in_minihouse():
+    if importlib.util.find_spec("miniworld") is None:  # importing it here would pick a display
+        pytest.skip("MiniWorld is not installed (pip install miniworld, or ./setup.sh)")
+    pytest.importorskip("torch")
+    from t2nav.worlds.config import WorldConfig
+    from t2nav.worlds.episodes import load_split
+    from t2nav.worlds.minihouse import MiniHouseWorld
+
+    ds = load_split(None, "ci")
+    wc = WorldConfig(max_steps=200)
+    world = MiniHouseWorld(wc)
+    cfg = AgentConfig.ablation("full")
+    rows = []
+    try:
+        for ep in ds.episodes[:2]:
+            out = run_episode(world, ep, T2NavAgent(cfg, wc), seed=0)
+            pos = np.asarray(out["positions"])
+            d0 = world.geodesic_distance_to_goal(pos[0])
+            d = world.geodesic_distance_to_goal(pos[-1])
+            m = M.episode_metrics(pos, out["stopped"], d, d0)
+            assert np.isfinite(d0) and d0 > 0
+            assert 0.0 <= m["spl@1.0m"] <= m["success@1.0m"] <= 1.0
+            json.dumps(out["log"])
+            rows.append(m)
+    finally:
+        world.close()
+    s = M.summarize(rows)
+    assert s["episodes"] == 2 and "success@1.0m" in s and "spl@1.0m" in s

@@ -1,0 +1,84 @@
+"""Frontiers: extraction on hand-made grids, scoring, goal evidence and the TSLC blacklist."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from t2nav.agent.frontiers import Blacklist, find_frontiers, score_frontiers
+from t2nav.agent.mapping import OccupancyMap
+from t2nav.agent.planner import Planner
+
+
+def room_with_two_openings():
+    """A 4 m x 4 m known room centred at the origin, walls with openings east and west."""
+    occ = OccupancyMap(cell_m=0.05, size_m=10.0)
+    r0, c0 = occ.to_cell((-2.0, -2.0))
+    r1, c1 = occ.to_cell((2.0, 2.0))
+    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ._free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
+    occ.obstacle[r0 : r1 + 1, c0] = occ.obstacle[r0 : r1 + 1, c1] = True
+    # openings of 1 m in the east and west walls, centred at y = 0
+    ro0, _ = occ.to_cell((0.0, -0.5))
+    ro1, _ = occ.to_cell((0.0, 0.5))
+    occ.obstacle[ro0 : ro1 + 1, c0] = False
+    occ.obstacle[ro0 : ro1 + 1, c1] = False
+    return occ
+
+
+def test_two_openings_give_two_frontiers():
+    occ = room_with_two_openings()
+    fr = find_frontiers(occ, min_size=4)
+    assert len(fr) == 2
+    xs = sorted(float(f.xy[0]) for f in fr)
+    assert abs(xs[0] + 2.0) < 0.1 and abs(xs[1] - 2.0) < 0.1
+    for f in fr:
+        assert abs(f.xy[1]) <= 0.55
+        assert f.size >= 15  # about 1 m of cells
+
+
+def test_no_frontier_in_closed_room():
+    occ = room_with_two_openings()
+    r0, c0 = occ.to_cell((-2.0, -2.0))
+    r1, c1 = occ.to_cell((2.0, 2.0))
+    occ.obstacle[r0 : r1 + 1, c0] = occ.obstacle[r0 : r1 + 1, c1] = True
+    assert find_frontiers(occ) == []
+
+
+def scored(occ, agent_xy, **kw):
+    pl = Planner()
+    fr = find_frontiers(occ)
+    fld = pl.field_from(occ, np.asarray(agent_xy), extra_xy=np.vstack([f.cells_xy for f in fr]))
+    return score_frontiers(fr, occ, fld, **kw)
+
+
+def test_nearer_frontier_wins_and_distance_is_geodesic():
+    occ = room_with_two_openings()
+    fr = scored(occ, (1.0, 0.0))
+    assert fr[0].xy[0] > 0  # east opening, 1 m away, beats the west one at 3 m
+    assert 0.8 < fr[0].dist_m < 1.3
+    assert 2.7 < fr[1].dist_m < 3.4
+
+
+def test_goal_evidence_pulls_to_the_far_frontier():
+    occ = room_with_two_openings()
+    fr = scored(
+        occ,
+        (1.0, 0.0),
+        evidence_points=np.array([[-3.0, 0.0]]),
+        evidence_weights=np.array([1.0]),
+        w_goal=1.0,
+    )
+    assert fr[0].xy[0] < 0
+    assert fr[0].evidence > fr[1].evidence
+
+
+def test_blacklist_changes_the_chosen_frontier():
+    occ = room_with_two_openings()
+    bl = Blacklist()
+    bl.add((2.0, 0.0), radius_m=1.0, until_step=50)
+    fr = scored(occ, (1.0, 0.0), blacklist=bl, step=10)
+    assert fr[0].xy[0] < 0 and fr[1].blacklisted
+    # expired: the near frontier wins again
+    fr = scored(occ, (1.0, 0.0), blacklist=bl, step=60)
+    assert fr[0].xy[0] > 0 and len(bl) == 0

@@ -1,0 +1,106 @@
+"""TeRM beliefs and TSLC in the loop: one bad view does not flip a belief; a detected loop
+blacklists its region and changes the chosen frontier."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from t2nav.agent import AgentConfig, T2NavAgent
+from t2nav.agent.beliefs import CandidateBeliefs
+from t2nav.agent.mapping import OccupancyMap
+from t2nav.agent.matching import MatchResult
+from t2nav.agent.toyworld import two_room_world
+
+
+def room_with_two_openings():
+    """A known 4 m x 4 m room at the origin with 1 m openings east and west (as in
+    test_agent_frontiers)."""
+    occ = OccupancyMap(cell_m=0.05, size_m=10.0)
+    r0, c0 = occ.to_cell((-2.0, -2.0))
+    r1, c1 = occ.to_cell((2.0, 2.0))
+    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ._free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
+    occ.obstacle[r0 : r1 + 1, c0] = occ.obstacle[r0 : r1 + 1, c1] = True
+    ro0, _ = occ.to_cell((0.0, -0.5))
+    ro1, _ = occ.to_cell((0.0, 0.5))
+    occ.obstacle[ro0 : ro1 + 1, c0] = False
+    occ.obstacle[ro0 : ro1 + 1, c1] = False
+    return occ
+
+
+def test_term_belief_resists_one_misleading_view():
+    term, base = CandidateBeliefs(True), CandidateBeliefs(False)
+    f = np.array([1.0, 0.0, 0.0])
+    p = np.array([2.0, 0.0, 0.5])
+    for t in range(10):
+        obs = [(7, p + 0.02 * t, f, "chair", 0.8)]
+        term.update(t, obs)
+        base.update(t, obs)
+    bad = [(7, p, f, "chair", 0.1)]
+    b_term = term.update(10, bad)[7]
+    b_base = base.update(10, bad)[7]
+    assert b_base == pytest.approx(0.1)
+    assert b_term > 0.6  # the accumulated mass outweighs one view
+    assert term.mass(7) > 2.0
+    # a new object does not inherit another's belief
+    assert term.update(11, [(8, p + 5.0, f, "chair", 0.2)])[8] == pytest.approx(0.2)
+
+
+def test_term_velocity_gate():
+    b = CandidateBeliefs(True)
+    f = np.array([0.0, 1.0])
+    for t in range(8):  # a node moving 0.2 m per step along x
+        b.update(t, [(3, np.array([0.2 * t, 0.0, 0.5]), f, "ball", 0.5)])
+    pred = b.predicted_xy(3, np.array([1.4, 0.0, 0.5]), k=5)
+    np.testing.assert_allclose(pred, [2.4, 0.0], atol=1e-6)
+    still = CandidateBeliefs(True)
+    for t in range(8):  # a static node with 1 cm of depth noise: no extrapolation
+        still.update(t, [(3, np.array([1.0 + 0.01 * (t % 2), 0.0, 0.5]), f, "ball", 0.5)])
+    np.testing.assert_allclose(still.predicted_xy(3, np.array([1.0, 0.0, 0.5]), 5), [1.0, 0.0])
+
+
+def looping_trajectory(centre=(1.2, 0.0), radius=0.5, per_loop=16, n=56):
+    out = []
+    for k in range(n):
+        a = 2 * math.pi * k / per_loop
+        out.append(
+            (
+                centre[0] + radius * math.cos(a),
+                centre[1] + radius * math.sin(a),
+                math.atan2(math.sin(a + math.pi / 2), math.cos(a + math.pi / 2)),
+            )
+        )
+    return np.array(out)
+
+
+def agent_on_hand_map(name):
+    world, eps = two_room_world()
+    agent = T2NavAgent(AgentConfig.ablation(name, encoder="histogram"), world.config)
+    agent.reset(world.reset(eps[0]), seed=0)
+    agent.occ = room_with_two_openings()
+    return agent
+
+
+@pytest.mark.parametrize("seed", [0])
+def test_loop_detection_changes_the_chosen_frontier(seed):
+    chosen = {}
+    for name in ("baseline", "tslc"):
+        agent = agent_on_hand_map(name)
+        traj = looping_trajectory()
+        events = [agent.update_loops(p, t) for t, p in enumerate(traj)]
+        events = [e for e in events if e is not None]
+        pose = traj[-1]
+        agent._select_frontier(pose, pose[:2], len(traj), MatchResult("none", 0.0, 0.0, 0.0))
+        chosen[name] = agent.frontier_xy.copy()
+        if name == "tslc":
+            assert events, "TSLC should detect the repeated loop"
+            assert agent.episode_log()["loop_detections"] == events
+            assert agent.blacklist.contains((2.0, 0.0), len(traj))
+        else:
+            assert events == [] and len(agent.blacklist) == 0
+    assert chosen["baseline"][0] > 0  # the near (east) opening
+    assert chosen["tslc"][0] < 0  # the loop's region is blacklisted: the west opening
