@@ -1,0 +1,103 @@
+"""``t2nav evaluate``: run one configuration on a split, resumably, in parallel.
+
+Example::
+
+    t2nav evaluate --split val --config full --workers 2
+    t2nav evaluate --split ci --config baseline --out results/ci_baseline.jsonl --limit 4
+
+Rerunning the same command skips finished episodes; a killed run loses only the episodes in
+flight. ``--backend dask --scheduler tcp://host:8786`` runs on an existing Dask cluster.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from t2nav.agent.config import ABLATIONS
+
+
+def add_run_arguments(p: argparse.ArgumentParser) -> None:
+    """Options shared by ``evaluate`` and ``reproduce``."""
+    p.add_argument("--dataset", choices=("embedded", "hm3d"), default="embedded")
+    p.add_argument(
+        "--episodes-root",
+        default=None,
+        help="folder holding <split>/<split>.json.gz (default: the shipped splits)",
+    )
+    p.add_argument(
+        "--scenes-dir",
+        default=None,
+        help="scene specs (embedded, default data/scenes) or HM3D scene_datasets",
+    )
+    p.add_argument("--workers", type=int, default=1, help="local worker processes")
+    p.add_argument("--backend", choices=("local", "dask"), default="local")
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        help="Dask scheduler address (default: an in-process LocalCluster)",
+    )
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--limit", type=int, default=None, help="only the first N episodes")
+    p.add_argument("--max-steps", type=int, default=None, help="override WorldConfig.max_steps")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def episodes_of(args, dataset):
+    """The split's episodes, cut to ``--limit``."""
+    eps = list(dataset.episodes)
+    if args.limit is not None:
+        if args.limit < 1:
+            raise ValueError(f"--limit must be >= 1, got {args.limit}")
+        eps = eps[: args.limit]
+    return eps
+
+
+def main(argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="t2nav evaluate", description=__doc__.splitlines()[0])
+    p.add_argument("--split", required=True, help="split name, e.g. ci or val")
+    p.add_argument("--config", required=True, choices=ABLATIONS)
+    p.add_argument(
+        "--out", default=None, help="result file (default results/<dataset>_<split>/<config>.jsonl)"
+    )
+    p.add_argument("--log-dir", default=None, help="also write per-episode trajectory logs")
+    add_run_arguments(p)
+    args = p.parse_args(argv)
+
+    from t2nav.evaluation import jobs
+    from t2nav.evaluation.runner import evaluate
+    from t2nav.paths import RESULTS_DIR
+
+    try:
+        job = jobs.build_job(
+            args.config,
+            args.dataset,
+            args.split,
+            args.seed,
+            world_overrides={"max_steps": args.max_steps} if args.max_steps else None,
+            episodes_root=args.episodes_root,
+            scenes_dir=args.scenes_dir,
+            log_dir=args.log_dir,
+        )
+        dataset = jobs.load_dataset(args.dataset, args.split, args.episodes_root, args.scenes_dir)
+        eps = episodes_of(args, dataset)
+        out = args.out or jobs.default_out(RESULTS_DIR, args.dataset, args.split, args.config)
+        lines = evaluate(
+            job,
+            eps,
+            out,
+            workers=args.workers,
+            backend=args.backend,
+            client=args.scheduler,
+            distractors=jobs.distractors_for(args.dataset, dataset, args.scenes_dir),
+            data_hashes=jobs.data_hashes_for(args.dataset, dataset, args.scenes_dir),
+            progress=not args.no_progress,
+        )
+    except ValueError as exc:
+        print(f"t2nav evaluate: {exc}", file=sys.stderr)
+        return 2
+    n = len(lines)
+    sr = 100.0 * sum(ln["success_1m"] for ln in lines) / max(n, 1)
+    spl = 100.0 * sum(ln["spl_1m"] for ln in lines) / max(n, 1)
+    print(f"{args.config}: {n} episodes, SR@1.0m {sr:.1f}, SPL@1.0m {spl:.1f} -> {out}")
+    return 0

@@ -1,0 +1,142 @@
+"""``t2nav reproduce``: the kit's main job, all four ablations, then tables and figures.
+
+Examples::
+
+    t2nav reproduce                    # embedded val split, 4 configurations, results/
+    t2nav reproduce --fast             # the ci split (CI, a few minutes)
+    t2nav reproduce --workers 2 --out results/
+    t2nav reproduce --dataset hm3d --episodes-root data/datasets/instance_imagenav/hm3d/v3 \\
+        --scenes-dir data/scene_datasets
+
+Writes ``<out>/<dataset>_<split>/``: ``<config>.jsonl`` (one line per episode), ``logs/``
+(trajectories of the baseline and T²-Nav, for the figures), ``tables/`` (Table I and II,
+Markdown and LaTeX) and ``figures/`` (Figures 6 and 7 as PNG and PDF, one episode as a GIF).
+Every step resumes: rerunning after an interruption continues where it stopped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from t2nav.agent.config import ABLATIONS
+from t2nav.evaluation.cli_evaluate import add_run_arguments, episodes_of
+
+#: Configurations whose trajectories are logged for the figures.
+LOGGED = ("baseline", "full")
+
+#: Run order: Table I's two configurations first, so that an interrupted run already has
+#: both Table I rows (and the figures); then the two single-module ablations.
+ORDER = ("baseline", "full", "term", "tslc")
+
+
+def _figures(args, run_dir: Path, dataset, out_dir: Path) -> list[Path]:
+    """Figures 6 and 7 and one GIF, for the embedded dataset (scene specs are needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from t2nav.evaluation import jobs
+    from t2nav.evaluation.episode_run import episode_key
+    from t2nav.evaluation.figures import comparison_figures, episode_gif, pick_episodes
+    from t2nav.evaluation.results import read_results
+    from t2nav.paths import DATA_DIR
+    from t2nav.worlds.episodes import scene_basename
+    from t2nav.worlds.scene import SceneSpec
+
+    scenes_dir = Path(args.scenes_dir) if args.scenes_dir else DATA_DIR / "scenes"
+
+    def spec_of(scene_id):
+        return SceneSpec.load(scenes_dir / f"{scene_basename(scene_id)}.json")
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    fig6, fig7 = comparison_figures(run_dir, dataset, spec_of, n=args.figure_episodes)
+    for name, fig in (("fig6_frontiers", fig6), ("fig7_trajectories", fig7)):
+        for ext in ("png", "pdf"):
+            path = out_dir / f"{name}.{ext}"
+            fig.savefig(path, dpi=110)
+            written.append(path)
+    # the animation: T²-Nav on the first figure episode, rerun with frames recorded
+    base = read_results(run_dir / "baseline.jsonl")
+    full = read_results(run_dir / "full.jsonl")
+    key = pick_episodes(full, base, 1)[0]
+    episode = {episode_key(e): e for e in dataset.episodes}[key]
+    job = jobs.build_job("full", args.dataset, _split(args), args.seed, _world_overrides(args),
+                         scenes_dir=args.scenes_dir)  # fmt: skip
+    world = job.world_factory(job.world_config, **job.world_kwargs)
+    try:
+        agent = job.agent_factory(job.agent_config, job.world_config)
+        path = out_dir / f"episode_{key.replace('/', '__')}_full.gif"
+        written.append(episode_gif(world, episode, agent, path, seed=args.seed))
+    finally:
+        world.close()
+    return written
+
+
+def _split(args) -> str:
+    return "ci" if args.fast else args.split
+
+
+def _world_overrides(args):
+    return {"max_steps": args.max_steps} if args.max_steps else None
+
+
+def main(argv: list[str]) -> int:
+    from t2nav.paths import RESULTS_DIR
+
+    p = argparse.ArgumentParser(prog="t2nav reproduce", description=__doc__.splitlines()[0])
+    p.add_argument("--fast", action="store_true", help="the ci split (minutes) instead of val")
+    p.add_argument("--split", default="val", help="split when not --fast (default val)")
+    p.add_argument("--out", default=str(RESULTS_DIR), help="output root (default results/)")
+    p.add_argument("--configs", nargs="+", default=list(ORDER), choices=ABLATIONS,
+                   help="configurations, run in this order (default: %(default)s)")  # fmt: skip
+    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--figure-episodes", type=int, default=3)
+    p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
+    add_run_arguments(p)
+    args = p.parse_args(argv)
+
+    from t2nav.evaluation import jobs
+    from t2nav.evaluation.runner import evaluate
+    from t2nav.evaluation.tables import write_tables
+
+    split = _split(args)
+    run_dir = Path(args.out) / f"{args.dataset}_{split}"
+    t_start = time.perf_counter()
+    try:
+        dataset = jobs.load_dataset(args.dataset, split, args.episodes_root, args.scenes_dir)
+        eps = episodes_of(args, dataset)
+        distractors = jobs.distractors_for(args.dataset, dataset, args.scenes_dir)
+        hashes = jobs.data_hashes_for(args.dataset, dataset, args.scenes_dir)
+        for cfg in args.configs:
+            job = jobs.build_job(
+                cfg, args.dataset, split, args.seed, _world_overrides(args),
+                episodes_root=args.episodes_root, scenes_dir=args.scenes_dir,
+                log_dir=str(run_dir / "logs" / cfg) if cfg in LOGGED else None,
+            )  # fmt: skip
+            t0 = time.perf_counter()
+            lines = evaluate(job, eps, run_dir / f"{cfg}.jsonl", workers=args.workers,
+                             backend=args.backend, client=args.scheduler,
+                             distractors=distractors, data_hashes=hashes,
+                             progress=not args.no_progress)  # fmt: skip
+            sr = 100.0 * sum(ln["success_1m"] for ln in lines) / max(len(lines), 1)
+            print(f"[{cfg}] {len(lines)} episodes, SR@1.0m {sr:.1f} "
+                  f"({time.perf_counter() - t0:.0f} s)", flush=True)  # fmt: skip
+        paths = write_tables(run_dir, run_dir / "tables", args.dataset, args.resamples, 0)
+    except ValueError as exc:
+        print(f"t2nav reproduce: {exc}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path)
+    if not args.no_figures:
+        if args.dataset != "embedded":
+            print("figures: skipped (top-down maps need the embedded scene specs)")
+        elif not set(LOGGED) <= set(args.configs):
+            print("figures: skipped (need the baseline and full configurations)")
+        else:
+            for path in _figures(args, run_dir, dataset, run_dir / "figures"):
+                print(path)
+    print(f"done in {time.perf_counter() - t_start:.0f} s -> {run_dir}")
+    return 0

@@ -1,0 +1,47 @@
+"""``t2nav tables``: write Table I and Table II (Markdown + LaTeX) from result files.
+
+Example::
+
+    t2nav tables --results data/results/embedded_val --out results/tables
+
+reads ``<results>/<config>.jsonl`` for baseline, term, tslc and full (those present) and writes
+``table1.md``, ``table1.tex``, ``table2.md`` and ``table2.tex``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def main(argv: list[str]) -> int:
+    from t2nav.paths import DATA_DIR
+
+    p = argparse.ArgumentParser(prog="t2nav tables", description=__doc__.splitlines()[0])
+    p.add_argument(
+        "--results",
+        default=str(DATA_DIR / "results" / "embedded_val"),
+        help="folder of <config>.jsonl files (default: the shipped default run)",
+    )
+    p.add_argument("--out", default=None, help="output folder (default: <results>/tables)")
+    p.add_argument("--dataset", default="embedded", help="dataset name printed in Table I")
+    p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
+    p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    p.add_argument("--print", action="store_true", help="also print the Markdown tables")
+    args = p.parse_args(argv)
+
+    from pathlib import Path
+
+    from t2nav.evaluation.tables import write_tables
+
+    out = Path(args.out) if args.out else Path(args.results) / "tables"
+    try:
+        paths = write_tables(args.results, out, args.dataset, args.resamples, args.seed)
+    except ValueError as exc:
+        print(f"t2nav tables: {exc}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path)
+        if args.print and path.suffix == ".md":
+            print(path.read_text(encoding="utf-8"))
+    return 0

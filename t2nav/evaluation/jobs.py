@@ -1,0 +1,144 @@
+"""From command-line choices to an :class:`~t2nav.evaluation.runner.EvalJob` and its episodes.
+
+Two datasets:
+
+- ``embedded``: the shipped MiniWorld-house splits in ``data/episodes/instance_imagenav``
+  (``ci`` and ``val``), run in :class:`t2nav.worlds.minihouse.MiniHouseWorld`.
+- ``hm3d``: habitat-lab InstanceImageNav files (``--episodes-root``, holding ``{split}/``)
+  and HM3D scenes (``--scenes-dir``) through :class:`t2nav.worlds.habitat.HabitatWorld`.
+  :func:`check_hm3d` fails early with what is missing and how to get it.
+
+Result files default to ``results/<dataset>_<split>/<config>.jsonl``.
+
+Introduced in notebook 05.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from t2nav.evaluation.factories import habitat_world, minihouse_world, t2nav_agent
+from t2nav.evaluation.runner import EvalJob
+
+DATASETS = ("embedded", "hm3d")
+
+HM3D_HINT = (
+    "habitat-sim is not importable here. It has no Linux wheel on PyPI; with conda: "
+    "'conda env create -f environment.yml' (Python 3.9, habitat-sim 0.3.3 headless), then "
+    "download HM3D and the InstanceImageNav v3 episodes with habitat-lab's downloader and pass "
+    "--episodes-root and --scenes-dir."
+)
+
+
+def habitat_dataset_world(world_config, episodes_root: str, split: str, scenes_dir: str):
+    """World factory for HM3D: loads the split in the worker and builds a HabitatWorld."""
+    from t2nav.worlds.episodes import load_split
+
+    dataset = load_split(episodes_root, split)
+    return habitat_world(world_config, dataset=dataset, scenes_dir=scenes_dir)
+
+
+def check_hm3d(episodes_root: str | None, split: str, scenes_dir: str | None) -> None:
+    """Raise ValueError naming what is missing for ``--dataset hm3d``."""
+    if importlib.util.find_spec("habitat_sim") is None:
+        raise ValueError(HM3D_HINT)
+    from t2nav.worlds.habitat import import_habitat_sim
+
+    try:
+        import_habitat_sim()
+    except ImportError as exc:
+        raise ValueError(f"habitat-sim is installed but does not import: {exc}") from exc
+    if not episodes_root:
+        raise ValueError("--dataset hm3d needs --episodes-root (folder holding '<split>/')")
+    top = Path(episodes_root) / split / f"{split}.json.gz"
+    if not top.is_file():
+        raise ValueError(f"--episodes-root: {top} not found (InstanceImageNav v3 split {split!r})")
+    if not scenes_dir or not Path(scenes_dir).is_dir():
+        raise ValueError(f"--scenes-dir: {scenes_dir!r} is not a folder of HM3D scenes")
+
+
+def load_dataset(
+    dataset: str, split: str, episodes_root: str | None = None, scenes_dir: str | None = None
+):
+    """The :class:`t2nav.worlds.episodes.Dataset` of ``split`` (HM3D: after :func:`check_hm3d`)."""
+    from t2nav.worlds.episodes import load_split
+
+    if dataset not in DATASETS:
+        raise ValueError(f"dataset must be one of {DATASETS}, got {dataset!r}")
+    if dataset == "hm3d":
+        check_hm3d(episodes_root, split, scenes_dir)
+    return load_split(episodes_root, split)
+
+
+def build_job(
+    config: str,
+    dataset: str = "embedded",
+    split: str = "val",
+    seed: int = 0,
+    world_overrides: dict[str, Any] | None = None,
+    agent_overrides: dict[str, Any] | None = None,
+    episodes_root: str | None = None,
+    scenes_dir: str | None = None,
+    log_dir: str | None = None,
+) -> EvalJob:
+    """The job for ablation ``config`` (baseline, term, tslc, full) on ``dataset``/``split``.
+
+    ``world_overrides`` / ``agent_overrides`` replace fields of the default
+    :class:`~t2nav.worlds.config.WorldConfig` / :class:`~t2nav.agent.config.AgentConfig`.
+    """
+    from t2nav.agent.config import AgentConfig
+    from t2nav.worlds.config import WorldConfig
+
+    agent_config = AgentConfig.ablation(config, **(agent_overrides or {}))
+    world_config = replace(WorldConfig(), **(world_overrides or {}))
+    if dataset == "embedded":
+        factory = minihouse_world
+        kwargs = {k: v for k, v in (("scenes_dir", scenes_dir), ("episodes_root", episodes_root))
+                  if v}  # fmt: skip
+    elif dataset == "hm3d":
+        check_hm3d(episodes_root, split, scenes_dir)
+        factory = habitat_dataset_world
+        kwargs = {"episodes_root": str(episodes_root), "split": split, "scenes_dir": scenes_dir}
+    else:
+        raise ValueError(f"dataset must be one of {DATASETS}, got {dataset!r}")
+    return EvalJob(
+        config=config,
+        agent_config=agent_config,
+        world_config=world_config,
+        split=f"{dataset}/{split}",
+        seed=int(seed),
+        world_factory=factory,
+        world_kwargs=kwargs,
+        agent_factory=t2nav_agent,
+        log_dir=log_dir,
+    )
+
+
+def default_out(results_dir: str | Path, dataset: str, split: str, config: str) -> Path:
+    """``<results_dir>/<dataset>_<split>/<config>.jsonl``."""
+    return Path(results_dir) / f"{dataset}_{split}" / f"{config}.jsonl"
+
+
+def distractors_for(dataset_name: str, dataset, scenes_dir: str | None = None) -> dict[str, int]:
+    """Same-category distractor counts per episode key (from the house specs when embedded)."""
+    from t2nav.evaluation.episode_run import distractor_counts
+
+    if dataset_name == "embedded":
+        from t2nav.worlds.scene import load_scene
+
+        return distractor_counts(dataset, lambda sid: load_scene(sid, scenes_dir))
+    return distractor_counts(dataset)
+
+
+def data_hashes_for(dataset_name: str, dataset, scenes_dir: str | None = None) -> dict[str, str]:
+    """Per-episode data hashes (with the house specs when embedded)."""
+    from t2nav.evaluation.episode_run import data_hashes
+
+    if dataset_name == "embedded":
+        from t2nav.worlds.scene import load_scene
+
+        return data_hashes(dataset, lambda sid: load_scene(sid, scenes_dir))
+    return data_hashes(dataset)

@@ -1,0 +1,185 @@
+"""Summary statistics of result lines: means with seeded percentile-bootstrap intervals.
+
+Choices:
+
+- **Percentile bootstrap over episodes**, 10 000 resamples by default, seeded
+  (``numpy.random.default_rng(seed)``), 95% level: the interval is the 2.5th and 97.5th
+  percentiles (numpy's default linear interpolation) of the resampled means. Episodes are the
+  unit of resampling because they are the independent draws of the benchmark.
+- **Paired differences.** Two configurations run on the same episodes are compared by
+  resampling episode indices jointly (:func:`paired_bootstrap_ci`), which is much tighter than
+  two independent intervals because episode difficulty cancels.
+- Rates and SPL are reported in percent, as in the paper's tables.
+
+Introduced in notebook 05.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+#: Metrics summarised in the tables: (result-line field, label).
+METRICS = (
+    ("success_1m", "SR@1.0m"),
+    ("spl_1m", "SPL@1.0m"),
+    ("success_0p1m", "SR@0.1m"),
+    ("spl_0p1m", "SPL@0.1m"),
+)
+
+
+def _as_array(values: Sequence[float], name: str) -> np.ndarray:
+    x = np.asarray(values, dtype=np.float64).reshape(-1)
+    if x.size == 0:
+        raise ValueError(f"{name} is empty: cannot bootstrap zero episodes")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{name} contains non-finite values")
+    return x
+
+
+def bootstrap_means(
+    values: Sequence[float], n_resamples: int = 10_000, seed: int = 0
+) -> np.ndarray:
+    """Means of ``n_resamples`` resamples (with replacement) of ``values``.
+
+    Parameters
+    ----------
+    values : (n,) float
+    n_resamples : int
+    seed : int
+
+    Returns
+    -------
+    (n_resamples,) float
+    """
+    x = _as_array(values, "values")
+    if n_resamples < 1:
+        raise ValueError(f"n_resamples must be >= 1, got {n_resamples!r}")
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, x.size, size=(n_resamples, x.size))
+    return x[idx].mean(axis=1)
+
+
+def bootstrap_ci(
+    values: Sequence[float],
+    confidence: float = 0.95,
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> tuple[float, float]:
+    """Percentile-bootstrap confidence interval of the mean of ``values``.
+
+    Parameters
+    ----------
+    values : (n,) float, e.g. per-episode success in {0, 1} or SPL in [0, 1]
+    confidence : float in (0, 1)
+    n_resamples : int
+    seed : int
+
+    Returns
+    -------
+    (low, high) : floats in the units of ``values``
+
+    Introduced in notebook 05.
+    """
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    means = bootstrap_means(values, n_resamples=n_resamples, seed=seed)
+    alpha = (1.0 - confidence) / 2.0
+    lo, hi = np.percentile(means, [100.0 * alpha, 100.0 * (1.0 - alpha)])
+    return float(lo), float(hi)
+
+
+def paired_bootstrap_ci(
+    a: Sequence[float],
+    b: Sequence[float],
+    confidence: float = 0.95,
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> tuple[float, float, float]:
+    """Mean of ``a - b`` over paired episodes and its percentile-bootstrap interval.
+
+    Returns
+    -------
+    (mean, low, high) : floats
+    """
+    xa, xb = _as_array(a, "a"), _as_array(b, "b")
+    if xa.shape != xb.shape:
+        raise ValueError(f"a and b must pair up episode by episode, got {xa.size} vs {xb.size}")
+    d = xa - xb
+    lo, hi = bootstrap_ci(d, confidence=confidence, n_resamples=n_resamples, seed=seed)
+    return float(d.mean()), lo, hi
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A mean with its bootstrap interval, in percent."""
+
+    mean: float
+    low: float
+    high: float
+
+    def fmt(self, digits: int = 1, interval: bool = True) -> str:
+        """``"72.5 [66.0, 78.5]"`` (or just the mean)."""
+        m = f"{self.mean:.{digits}f}"
+        if not interval:
+            return m
+        return f"{m} [{self.low:.{digits}f}, {self.high:.{digits}f}]"
+
+
+@dataclass(frozen=True)
+class Summary:
+    """N and the four metrics of one configuration (percent, with 95% intervals)."""
+
+    n: int
+    metrics: dict[str, Estimate]
+
+    def __getitem__(self, key: str) -> Estimate:
+        return self.metrics[key]
+
+
+def summarize(
+    lines: Sequence[dict[str, Any]],
+    confidence: float = 0.95,
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> Summary:
+    """SR and SPL at 1.0 m and 0.1 m (percent) with bootstrap intervals.
+
+    Parameters
+    ----------
+    lines : result lines (see :mod:`t2nav.evaluation.results`)
+
+    Introduced in notebook 05.
+    """
+    if not lines:
+        raise ValueError("lines is empty: no episodes to summarise")
+    out = {}
+    for field, _ in METRICS:
+        vals = np.array([float(ln[field]) for ln in lines]) * 100.0
+        lo, hi = bootstrap_ci(vals, confidence=confidence, n_resamples=n_resamples, seed=seed)
+        out[field] = Estimate(float(vals.mean()), lo, hi)
+    return Summary(n=len(lines), metrics=out)
+
+
+def paired_difference(
+    lines_a: Sequence[dict[str, Any]],
+    lines_b: Sequence[dict[str, Any]],
+    field: str,
+    confidence: float = 0.95,
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> Estimate:
+    """``a - b`` of ``field`` (percent) on the episodes both runs share, paired by key."""
+    from t2nav.evaluation.results import line_key
+
+    by_id = {line_key(ln): ln for ln in lines_b}
+    common = [ln for ln in lines_a if line_key(ln) in by_id]
+    if not common:
+        raise ValueError("lines_a and lines_b share no episodes")
+    a = [100.0 * float(ln[field]) for ln in common]
+    b = [100.0 * float(by_id[line_key(ln)][field]) for ln in common]
+    m, lo, hi = paired_bootstrap_ci(a, b, confidence, n_resamples, seed)
+    return Estimate(m, lo, hi)

@@ -1,0 +1,55 @@
+"""The evaluate / tables / reproduce commands: argument handling and clear failures."""
+
+from __future__ import annotations
+
+import pytest
+
+from t2nav import cli
+from t2nav.evaluation import results as R
+
+
+def _line(cfg, i, s):
+    return R.make_line(
+        episode_id=str(i), scene_id="h", object_category="chair", split="embedded/val",
+        config=cfg, config_hash="h" + cfg, seed=0, success_1m=s, spl_1m=0.5 * s,
+        success_0p1m=False, spl_0p1m=0.0, distance_to_goal_m=0.5, path_length_m=3.0, d0_m=2.0,
+        steps=10, stop_called=True, loop_detections=0, distractors=0, data_hash="", wall_time_s=0.1,
+        versions={},
+    )  # fmt: skip
+
+
+def test_tables_command_writes_four_files(tmp_path, capsys):
+    for cfg in ("baseline", "term", "tslc", "full"):
+        with R.ResultWriter(tmp_path / f"{cfg}.jsonl") as w:
+            for i in range(5):
+                w.write(_line(cfg, i, i % 2 == 0))
+    rc = cli.main(["tables", "--results", str(tmp_path), "--resamples", "100", "--print"])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "Table II" in out and "reported by the paper" in out
+    names = sorted(p.name for p in (tmp_path / "tables").iterdir())
+    assert names[-4:] == ["table1.md", "table1.tex", "table2.md", "table2.tex"]
+
+
+def test_tables_command_fails_clearly_without_results(tmp_path, capsys):
+    assert cli.main(["tables", "--results", str(tmp_path / "none")]) == 2
+    assert "no <config>.jsonl" in capsys.readouterr().err
+
+
+def test_hm3d_fails_clearly_without_habitat(tmp_path, capsys):
+    pytest.importorskip("t2nav.worlds.habitat")
+    import importlib.util
+
+    if importlib.util.find_spec("habitat_sim") is not None:
+        pytest.skip("habitat-sim is installed here")
+    rc = cli.main(["reproduce", "--fast", "--dataset", "hm3d", "--out", str(tmp_path)])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert "habitat-sim" in err and "conda" in err
+    rc = cli.main(["evaluate", "--split", "val", "--config", "full", "--dataset", "hm3d"])
+    assert rc == 2
+
+
+def test_evaluate_rejects_bad_config():
+    with pytest.raises(SystemExit):
+        cli.main(["evaluate", "--split", "ci", "--config", "nope"])

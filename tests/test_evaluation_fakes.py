@@ -1,0 +1,243 @@
+"""Test scaffolding for the evaluation runner: a tiny fake world and a scripted agent.
+
+Nothing here is a result: the fake world is an empty 10 m x 10 m room whose geodesic
+distance is the Euclidean one, and the scripted agent walks a seeded random prefix and then
+straight to the goal. They exist so that the runner's bookkeeping (resume, crash safety,
+determinism across workers, Dask) can be tested without MiniWorld or the real agent.
+Module-level definitions so that ``spawn`` workers and subprocesses can import them.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from t2nav.worlds.base import Action, GoalImage, Observation
+
+
+@dataclass
+class FakeEpisode:
+    episode_id: str
+    scene_id: str
+    start_position: tuple
+    start_yaw: float
+    goal_position: tuple
+    object_category: str = "chair"
+    info: dict = field(default_factory=dict)
+
+
+def fake_episodes(n: int = 6, seed: int = 0) -> list[FakeEpisode]:
+    """``n`` episodes in two fake scenes, starts and goals drawn with ``seed``."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(n):
+        start = rng.uniform(-3, 3, size=2)
+        goal = rng.uniform(-3, 3, size=2)
+        out.append(
+            FakeEpisode(
+                episode_id=str(i),
+                scene_id=f"fake_{'ab'[i % 2]}.json",
+                start_position=(float(start[0]), 0.0, float(start[1])),
+                start_yaw=float(rng.uniform(-math.pi, math.pi)),
+                goal_position=(float(goal[0]), 0.0, float(goal[1])),
+                object_category=("chair", "table")[i % 2],
+            )
+        )
+    return out
+
+
+class FakeWorld:
+    """An empty room: forward 0.25 m, turns 30 deg, geodesic = Euclidean distance in x-z."""
+
+    def __init__(self, world_config=None, step_sleep_s: float = 0.0, max_steps: int = 200):
+        self.config = world_config
+        self.step_sleep_s = float(step_sleep_s)
+        self.max_steps = int(max_steps)
+        self.closed = False
+        self._img = np.zeros((4, 4, 3), np.uint8)
+
+    def _obs(self) -> Observation:
+        c, s = math.cos(self._yaw0), math.sin(self._yaw0)
+        d = self._xz - self._xz0
+        pose = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], self._yaw - self._yaw0])
+        g = self._goal - self._xz0
+        goal_ep = [c * g[0] + s * g[1], -s * g[0] + c * g[1]]
+        zeros = np.zeros((4, 4), np.float32)
+        goal = GoalImage(self._img, zeros, zeros.astype(np.int32), 79.0)
+        return Observation(
+            self._img,
+            zeros,
+            zeros.astype(np.int32),
+            pose,
+            goal,
+            False,
+            self._steps,
+            {"goal_episode_frame": goal_ep},
+        )
+
+    def reset(self, episode) -> Observation:
+        self._xz0 = np.array([episode.start_position[0], episode.start_position[2]])
+        self._xz = self._xz0.copy()
+        self._yaw0 = self._yaw = float(episode.start_yaw)
+        self._goal = np.array([episode.goal_position[0], episode.goal_position[2]])
+        self._steps = 0
+        self._over = False
+        return self._obs()
+
+    def step(self, action: int) -> Observation:
+        if self._over:
+            raise RuntimeError("episode is over")
+        if self.step_sleep_s:
+            time.sleep(self.step_sleep_s)
+        a = Action(int(action))
+        if a == Action.MOVE_FORWARD:
+            self._xz = self._xz + 0.25 * np.array([math.cos(self._yaw), math.sin(self._yaw)])
+        elif a == Action.TURN_LEFT:
+            self._yaw += math.radians(30.0)
+        elif a == Action.TURN_RIGHT:
+            self._yaw -= math.radians(30.0)
+        self._steps += 1
+        self._over = a == Action.STOP or self._steps >= self.max_steps
+        return self._obs()
+
+    @property
+    def episode_over(self) -> bool:
+        return self._over
+
+    def agent_position(self) -> np.ndarray:
+        return np.array([self._xz[0], 0.0, self._xz[1]])
+
+    def geodesic_distance_to_goal(self, position=None) -> float:
+        p = self.agent_position() if position is None else np.asarray(position, float)
+        return float(np.hypot(p[0] - self._goal[0], p[2] - self._goal[1]))
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def fake_world(world_config, **kwargs) -> FakeWorld:
+    """World factory for :class:`t2nav.evaluation.runner.EvalJob`."""
+    return FakeWorld(world_config, **kwargs)
+
+
+class ScriptedAgent:
+    """A seeded random prefix of 0-6 actions, then turn to the goal, walk, STOP.
+
+    With probability 1/4 (seeded) it stops 0.5 m short, so some episodes fail at 0.1 m and
+    1.0 m thresholds differ.
+    """
+
+    def __init__(self, agent_config=None, world_config=None):
+        self.config = agent_config
+
+    def reset(self, observation, seed: int = 0) -> None:
+        g = observation.info["goal_episode_frame"]
+        h = int(abs(g[0] * 1000)) % 1000
+        self.rng = np.random.default_rng([seed, h])
+        self.prefix = list(self.rng.integers(1, 4, size=int(self.rng.integers(0, 7))))
+        self.stop_radius = 0.6 if self.rng.random() < 0.25 else 0.13
+        self.loops = int(self.rng.integers(0, 3))
+        self.n = 0
+
+    def act(self, observation) -> int:
+        self.n += 1
+        if self.prefix:
+            return int(self.prefix.pop(0))
+        x, y, th = observation.pose
+        g = observation.info["goal_episode_frame"]
+        dx, dy = g[0] - x, g[1] - y
+        if math.hypot(dx, dy) < self.stop_radius:
+            return int(Action.STOP)
+        err = (math.atan2(dy, dx) - th + math.pi) % (2 * math.pi) - math.pi
+        if err > math.radians(15):
+            return int(Action.TURN_LEFT)
+        if err < -math.radians(15):
+            return int(Action.TURN_RIGHT)
+        return int(Action.MOVE_FORWARD)
+
+    def episode_log(self) -> dict:
+        return {"loop_detections": self.loops, "steps": self.n}
+
+
+def scripted_agent(agent_config, world_config) -> ScriptedAgent:
+    """Agent factory for :class:`t2nav.evaluation.runner.EvalJob`."""
+    return ScriptedAgent(agent_config, world_config)
+
+
+def scripted_run_episode(world, episode, agent, seed: int = 0) -> dict:
+    """The plain observe-act loop (stands in for t2nav.agent.episode.run_episode)."""
+    obs = world.reset(episode)
+    agent.reset(obs, seed=seed)
+    positions = [world.agent_position()]
+    actions = []
+    while not world.episode_over:
+        a = agent.act(obs)
+        obs = world.step(a)
+        actions.append(int(a))
+        positions.append(world.agent_position())
+    return {"actions": actions, "positions": np.array(positions), "log": agent.episode_log()}
+
+
+def fake_job(tmp_log_dir=None, seed: int = 0, **world_kwargs):
+    """An :class:`EvalJob` on the fake world with the scripted agent."""
+    from t2nav.agent.config import AgentConfig
+    from t2nav.evaluation.runner import EvalJob
+    from t2nav.worlds.config import WorldConfig
+
+    return EvalJob(
+        config="full",
+        agent_config=AgentConfig(),
+        world_config=WorldConfig(),
+        split="fake",
+        seed=seed,
+        world_factory=fake_world,
+        world_kwargs=world_kwargs,
+        agent_factory=scripted_agent,
+        episode_fn=scripted_run_episode,
+        log_dir=tmp_log_dir,
+    )
+
+
+# ----------------------------------------------------------------- checks of the scaffolding
+
+
+def test_fake_world_moves_and_measures():
+    ep = fake_episodes(1)[0]
+    w = FakeWorld()
+    w.reset(ep)
+    p0 = w.agent_position()
+    w.step(Action.MOVE_FORWARD)
+    assert np.isclose(np.linalg.norm(w.agent_position() - p0), 0.25)
+    w.step(Action.STOP)
+    assert w.episode_over
+
+
+def test_scripted_agent_reaches_goal_mostly():
+    eps = fake_episodes(8)
+    dists = []
+    for ep in eps:
+        w = FakeWorld()
+        out = scripted_run_episode(w, ep, ScriptedAgent(), seed=0)
+        assert out["actions"][-1] == int(Action.STOP)
+        dists.append(w.geodesic_distance_to_goal())
+    assert min(dists) < 0.2 and max(dists) < 1.0
+
+
+def toy_world(world_config, **kwargs):
+    """World factory: the agent package's two-room ray-cast test world (not a benchmark)."""
+    from t2nav.agent.toyworld import two_room_world
+
+    return two_room_world(world_config)[0]
+
+
+def toy_episodes() -> list:
+    """The toy world's episodes, with the ``scene_id`` the runner keys lines by."""
+    from t2nav.agent.toyworld import two_room_world
+
+    eps = two_room_world()[1]
+    for ep in eps:
+        ep.scene_id = "toy_two_rooms"
+    return eps

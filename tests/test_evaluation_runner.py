@@ -1,0 +1,220 @@
+"""Runner bookkeeping on the fake world: fields, metrics, resume, crash safety, determinism."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from t2nav.evaluation import results as R
+from t2nav.evaluation.episode_run import read_log
+from t2nav.evaluation.runner import evaluate
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from test_evaluation_fakes import (  # noqa: E402
+    FakeWorld,
+    ScriptedAgent,
+    fake_episodes,
+    fake_job,
+    scripted_run_episode,
+)
+
+TESTS_DIR = Path(__file__).resolve().parent
+
+
+def _det(lines):
+    return [R.deterministic_view(ln) for ln in lines]
+
+
+def test_line_fields_and_metrics_match_a_hand_replay(tmp_path):
+    eps = fake_episodes(6)
+    lines = evaluate(fake_job(str(tmp_path / "logs")), eps, tmp_path / "r.jsonl", progress=False)
+    assert [ln["episode_id"] for ln in lines] == [e.episode_id for e in eps]
+    for ep, ln in zip(eps, lines):
+        assert list(ln) == list(R.FIELDS)
+        # replay the episode by hand and recompute the metrics
+        w = FakeWorld()
+        out = scripted_run_episode(w, ep, ScriptedAgent(), seed=0)
+        pos = out["positions"]
+        path = float(np.sum(np.linalg.norm(np.diff(pos, axis=0), axis=1)))
+        d0 = float(np.hypot(*(np.subtract(ep.start_position, ep.goal_position)[[0, 2]])))
+        dist = w.geodesic_distance_to_goal()
+        assert ln["steps"] == len(out["actions"])
+        assert ln["path_length_m"] == pytest.approx(path, abs=1e-6)
+        assert ln["d0_m"] == pytest.approx(d0, abs=1e-6)
+        assert ln["success_1m"] == (dist < 1.0)
+        assert ln["success_0p1m"] == (dist < 0.1)
+        expect_spl = (dist < 1.0) * d0 / max(d0, path)
+        assert ln["spl_1m"] == pytest.approx(expect_spl, abs=1e-6)
+        assert ln["loop_detections"] == out["log"]["loop_detections"]
+        assert ln["config_hash"] == fake_job().config_hash
+        assert ln["scene_id"] == ep.scene_id[: -len(".json")]
+        log = read_log(tmp_path / "logs" / f"{ln['scene_id']}__{ep.episode_id}.json.gz")
+        assert np.allclose(log["positions"], pos, atol=1e-4)
+    # the scripted agent stops short sometimes: 1.0 m and 0.1 m must differ somewhere
+    assert sum(ln["success_1m"] for ln in lines) > sum(ln["success_0p1m"] for ln in lines)
+
+
+def test_same_lines_whatever_the_number_of_workers(tmp_path):
+    eps = fake_episodes(6)
+    one = evaluate(fake_job(), eps, tmp_path / "w1.jsonl", workers=1, progress=False)
+    two = evaluate(fake_job(), eps, tmp_path / "w2.jsonl", workers=2, progress=False)
+    assert _det(one) == _det(two)
+    again = evaluate(fake_job(), eps, tmp_path / "w1b.jsonl", workers=1, progress=False)
+    assert _det(again) == _det(one)
+    other_seed = evaluate(fake_job(seed=1), eps, tmp_path / "s1.jsonl", progress=False)
+    assert _det(other_seed) != _det(one)
+
+
+def test_resume_skips_finished_episodes(tmp_path):
+    eps = fake_episodes(6)
+    out = tmp_path / "r.jsonl"
+    first = evaluate(fake_job(), eps[:3], out, progress=False)
+    full = evaluate(fake_job(), eps, out, progress=False)
+    assert full[:3] == first  # identical including wall time: not rerun
+    ref = evaluate(fake_job(), eps, tmp_path / "ref.jsonl", progress=False)
+    assert _det(full) == _det(ref)
+
+
+def test_torn_last_line_is_dropped_on_resume(tmp_path):
+    eps = fake_episodes(4)
+    out = tmp_path / "r.jsonl"
+    evaluate(fake_job(), eps[:2], out, progress=False)
+    with open(out, "a") as fh:
+        fh.write('{"schema":1,"episode_id":"2","sce')  # a crash mid-write
+    assert len(R.read_results(out)) == 2
+    lines = evaluate(fake_job(), eps, out, progress=False)
+    assert [ln["episode_id"] for ln in lines] == ["0", "1", "2", "3"]
+    assert out.read_text().count("\n") == 4
+    assert all(json.loads(t) for t in out.read_text().splitlines())
+
+
+def test_other_configuration_in_file_is_refused(tmp_path):
+    eps = fake_episodes(2)
+    out = tmp_path / "r.jsonl"
+    evaluate(fake_job(), eps, out, progress=False)
+    job = fake_job()
+    other = replace(job, agent_config=replace(job.agent_config, use_tslc=False))
+    assert other.config_hash != job.config_hash
+    with pytest.raises(ValueError, match="configuration hash"):
+        evaluate(other, eps, out, progress=False)
+
+
+def test_bad_arguments_raise(tmp_path):
+    eps = fake_episodes(2)
+    with pytest.raises(ValueError, match="workers"):
+        evaluate(fake_job(), eps, tmp_path / "r.jsonl", workers=0)
+    with pytest.raises(ValueError, match="backend"):
+        evaluate(fake_job(), eps, tmp_path / "r.jsonl", backend="ray")
+    with pytest.raises(ValueError, match="not unique"):
+        evaluate(fake_job(), eps + eps[:1], tmp_path / "r.jsonl")
+
+
+_CHILD = """
+import sys
+sys.path.insert(0, {tests!r})
+from test_evaluation_fakes import fake_episodes, fake_job
+from t2nav.evaluation.runner import evaluate
+evaluate(fake_job(step_sleep_s=0.01), fake_episodes({n}), {out!r}, workers={workers},
+         progress=False)
+"""
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_kill_mid_run_then_resume_equals_uninterrupted_run(tmp_path, workers):
+    n = 8
+    out = tmp_path / "killed.jsonl"
+    code = _CHILD.format(tests=str(TESTS_DIR), n=n, out=str(out), workers=workers)
+    proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+    try:
+        for _ in range(6000):  # wait (up to about a minute) for two finished episodes
+            if len(R.read_results(out)) >= 2 or proc.poll() is not None:
+                break
+            time.sleep(0.01)
+        assert proc.poll() is None, "the child finished before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)  # the child and its spawn workers
+        proc.wait()
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    partial = R.read_results(out)
+    assert 2 <= len(partial) < n
+    resumed = evaluate(fake_job(), fake_episodes(n), out, progress=False)
+    ref = evaluate(fake_job(), fake_episodes(n), tmp_path / "ref.jsonl", progress=False)
+    assert _det(resumed) == _det(ref)
+    kept = {R.line_key(ln): ln for ln in resumed}
+    for ln in partial:  # finished episodes were kept, not rerun
+        assert kept[R.line_key(ln)] == ln
+
+
+def test_dask_local_cluster_gives_the_same_lines(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    eps = fake_episodes(4)
+    ref = evaluate(fake_job(), eps, tmp_path / "ref.jsonl", progress=False)
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        got = evaluate(
+            fake_job(), eps, tmp_path / "dask.jsonl", backend="dask", client=client, progress=False
+        )
+    assert _det(got) == _det(ref)
+
+
+def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
+    """The real T2NavAgent and run_episode through the runner (toy ray-cast world)."""
+    pytest.importorskip("torch")
+    from test_evaluation_fakes import toy_episodes, toy_world
+
+    from t2nav.agent.config import AgentConfig
+    from t2nav.evaluation.factories import t2nav_agent
+    from t2nav.evaluation.runner import EvalJob
+    from t2nav.worlds.config import WorldConfig
+
+    job = EvalJob("full", AgentConfig(), WorldConfig(max_steps=120), "toy", 0, toy_world, {},
+                  t2nav_agent)  # fmt: skip
+    one = evaluate(job, toy_episodes(), tmp_path / "w1.jsonl", workers=1, progress=False)
+    two = evaluate(job, toy_episodes(), tmp_path / "w2.jsonl", workers=2, progress=False)
+    assert _det(one) == _det(two)
+    assert all(ln["steps"] > 0 for ln in one)
+
+
+def test_lines_from_changed_episode_data_are_refused(tmp_path):
+    from t2nav.evaluation.episode_run import data_hashes, episode_key
+
+    class _DS:
+        def __init__(self, eps):
+            self.episodes = eps
+
+    eps = fake_episodes(3)
+    hashes = data_hashes(_DS(eps))
+    assert len(set(hashes.values())) == 3
+    out = tmp_path / "r.jsonl"
+    lines = evaluate(fake_job(), eps, out, data_hashes=hashes, progress=False)
+    assert [ln["data_hash"] for ln in lines] == [hashes[episode_key(e)] for e in eps]
+    moved = fake_episodes(3)
+    moved[1].goal_position = (0.0, 0.0, 0.0)  # the split was regenerated
+    new = data_hashes(_DS(moved))
+    assert new[episode_key(moved[1])] != hashes[episode_key(eps[1])]
+    with pytest.raises(ValueError, match="other episode or house data"):
+        evaluate(fake_job(), moved, out, data_hashes=new, progress=False)
+
+
+def test_dask_default_local_cluster_uses_processes(tmp_path):
+    pytest.importorskip("dask.distributed")
+    eps = fake_episodes(2)
+    ref = evaluate(fake_job(), eps, tmp_path / "ref.jsonl", progress=False)
+    got = evaluate(fake_job(), eps, tmp_path / "dask.jsonl", backend="dask", workers=1,
+                   progress=False)  # fmt: skip
+    assert _det(got) == _det(ref)
