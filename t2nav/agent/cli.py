@@ -17,6 +17,8 @@ import json
 import sys
 from pathlib import Path
 
+from t2nav.jsonable import to_jsonable
+
 __all__ = ["main", "run_one_episode"]
 
 
@@ -34,21 +36,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _jsonable(obj):
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if np.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
+_jsonable = to_jsonable
 
 
 def run_one_episode(

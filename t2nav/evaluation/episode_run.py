@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any, Callable
 import numpy as np
 
 from t2nav.evaluation import results as R
+from t2nav.jsonable import to_jsonable
 
 if TYPE_CHECKING:  # pragma: no cover
     from t2nav.evaluation.runner import EvalJob
@@ -35,21 +36,7 @@ if TYPE_CHECKING:  # pragma: no cover
 SUCCESS_DISTANCES_M = (1.0, 0.1)
 
 
-def _jsonable(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if np.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if hasattr(obj, "value") and isinstance(obj.value, int):  # enums
-        return int(obj.value)
-    return obj
+_jsonable = to_jsonable
 
 
 def count_loop_detections(log: dict[str, Any]) -> int:
