@@ -207,13 +207,7 @@ class T2NavAgent(DecisionMixin):
             pose,
             self.rejected,
             full_score=cfg.full_score,
-            w_feature=cfg.w_feature,
-            cos_lo=cfg.cos_lo,
-            cos_hi=cfg.cos_hi,
-            radius_m=cfg.context_radius_m,
-            w_colour=cfg.w_colour,
-            colour_lo=cfg.colour_lo,
-            colour_hi=cfg.colour_hi,
+            **cfg.scoring_kwargs(),
         )
         t4 = time.perf_counter()
         tm["matching"] += t4 - t3

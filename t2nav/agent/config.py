@@ -67,6 +67,18 @@ class AgentConfig:
     blacklist_radius_m: float = 2.0  # region around the matched earlier position
     blacklist_steps: int = 60  # how long a loop region stays blacklisted
 
+    def scoring_kwargs(self) -> dict:
+        """Keyword arguments of :func:`t2nav.agent.matching.match` and ``candidate_scores``."""
+        return {
+            "w_feature": self.w_feature,
+            "cos_lo": self.cos_lo,
+            "cos_hi": self.cos_hi,
+            "radius_m": self.context_radius_m,
+            "w_colour": self.w_colour,
+            "colour_lo": self.colour_lo,
+            "colour_hi": self.colour_hi,
+        }
+
     @classmethod
     def ablation(cls, name: str, **overrides) -> AgentConfig:
         """Return the configuration ``name`` in :data:`ABLATIONS` (baseline, term, tslc, full)."""

@@ -155,13 +155,7 @@ class DecisionMixin:
             self.occ,
             pose,
             (),
-            w_feature=cfg.w_feature,
-            cos_lo=cfg.cos_lo,
-            cos_hi=cfg.cos_hi,
-            radius_m=cfg.context_radius_m,
-            w_colour=cfg.w_colour,
-            colour_lo=cfg.colour_lo,
-            colour_hi=cfg.colour_hi,
+            **cfg.scoring_kwargs(),
         )
         if not all_scores:
             return
