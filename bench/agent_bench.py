@@ -22,16 +22,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-PARTS = (
-    "perception",
-    "mapping",
-    "scene_graph",
-    "matching",
-    "memory",
-    "loops",
-    "frontiers",
-    "planning",
-)
+from t2nav.agent.agent import TIMING_PARTS as PARTS
 
 
 def world_only(world, episodes, max_steps):

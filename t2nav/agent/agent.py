@@ -39,7 +39,8 @@ __all__ = ["CATEGORY_INFO_KEYS", "T2NavAgent"]
 #: Observation.info keys the oracle detector reads its id -> category table from.
 CATEGORY_INFO_KEYS = ("instance_categories", "categories", "id_to_category")
 
-_PARTS = (
+#: The parts of one step timed in ``episode_log()['timings']`` (seconds).
+TIMING_PARTS = (
     "perception",
     "mapping",
     "scene_graph",
@@ -154,7 +155,7 @@ class T2NavAgent(DecisionMixin):
             "steps": [],
             "loop_detections": [],
             "verifications": [],
-            "timings": {k: 0.0 for k in _PARTS},
+            "timings": {k: 0.0 for k in TIMING_PARTS},
         }
 
     def _intrinsics(self, shape):

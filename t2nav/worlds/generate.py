@@ -172,16 +172,24 @@ def _object_centre(obj: dict) -> np.ndarray:
     return _box_corners(obj).mean(axis=0)
 
 
-def _project_box_iou(cam: np.ndarray, yaw: float, corners: np.ndarray, w: int, h: int, f: float):
-    """IoU of the corners' 2-D bounding box with the central half-size rectangle."""
+def _project_corners(cam: np.ndarray, yaw: float, corners: np.ndarray, w: int, h: int, f: float):
+    """Pixel coordinates (u, v), each (n,), of 3-D points seen from a camera at ``cam``
+    looking along yaw; None when any point is within 0.05 m of or behind the image plane."""
     fwd = np.array([-math.sin(yaw), 0.0, -math.cos(yaw)])
     right = np.array([math.cos(yaw), 0.0, -math.sin(yaw)])
     d = corners - cam
     zc = d @ fwd
     if np.any(zc <= 0.05):
+        return None
+    return w / 2 + f * (d @ right) / zc, h / 2 - f * d[:, 1] / zc
+
+
+def _project_box_iou(cam: np.ndarray, yaw: float, corners: np.ndarray, w: int, h: int, f: float):
+    """IoU of the corners' 2-D bounding box with the central half-size rectangle."""
+    uv = _project_corners(cam, yaw, corners, w, h, f)
+    if uv is None:
         return 0.0
-    u = w / 2 + f * (d @ right) / zc
-    v = h / 2 - f * d[:, 1] / zc
+    u, v = uv
     bx0, bx1 = max(u.min(), 0.0), min(u.max(), float(w))
     by0, by1 = max(v.min(), 0.0), min(v.max(), float(h))
     if bx1 <= bx0 or by1 <= by0:
@@ -201,14 +209,10 @@ def _occluded_fraction(cam, yaw, corners, mask, depth, f: float) -> float:
     than the object's nearest visible pixel.
     """
     h, w = mask.shape
-    fwd = np.array([-math.sin(yaw), 0.0, -math.cos(yaw)])
-    right = np.array([math.cos(yaw), 0.0, -math.sin(yaw)])
-    d = corners - cam
-    zc = d @ fwd
-    if np.any(zc <= 0.05):
+    uv = _project_corners(cam, yaw, corners, w, h, f)
+    if uv is None:
         return 1.0
-    u = w / 2 + f * (d @ right) / zc
-    v = h / 2 - f * d[:, 1] / zc
+    u, v = uv
     c0, c1 = int(max(0, math.floor(u.min()))), int(min(w, math.ceil(u.max())))
     r0, r1 = int(max(0, math.floor(v.min()))), int(min(h, math.ceil(v.max())))
     if c1 <= c0 or r1 <= r0:
