@@ -12,7 +12,7 @@ imports :mod:`t2nav.perception`, the evaluation imports :mod:`t2nav.worlds`);
 ``tests/test_architecture.py`` checks that every registered target obeys the layer contracts
 of the package that registered it, which ``lint-imports`` cannot see through ``importlib``.
 
-Introduced in notebook 00.
+Kit plumbing, taught in no notebook: ``DEVELOPING.md`` shows a registration.
 """
 
 from __future__ import annotations
@@ -40,6 +40,8 @@ class Entry:
     name : str, the name configs and command lines use (``"learned"``, ``"minihouse"``)
     target : str, ``"package.module:attribute"`` of the factory
     owner : str, the module that registered it (its layer bounds the target's)
+
+    Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
     """
 
     kind: str
@@ -49,7 +51,10 @@ class Entry:
 
     @property
     def module(self) -> str:
-        """The dotted module path of :attr:`target`."""
+        """The dotted module path of :attr:`target`.
+
+        Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
+        """
         return self.target.split(":", 1)[0]
 
 
@@ -70,6 +75,8 @@ def register(kind: str, name: str, target: str, *, owner: str) -> Entry:
     ------
     ValueError
         Unknown kind, malformed target, or ``name`` already registered to another target.
+
+    Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
     """
     if kind not in _ENTRIES:
         raise ValueError(f"registry kind {kind!r} is unknown: expected one of {tuple(KINDS)}")
@@ -85,14 +92,20 @@ def register(kind: str, name: str, target: str, *, owner: str) -> Entry:
 
 
 def names(kind: str) -> tuple[str, ...]:
-    """The registered names of ``kind``, sorted."""
+    """The registered names of ``kind``, sorted.
+
+    Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
+    """
     if kind not in _ENTRIES:
         raise ValueError(f"registry kind {kind!r} is unknown: expected one of {tuple(KINDS)}")
     return tuple(sorted(_ENTRIES[kind]))
 
 
 def entries() -> list[Entry]:
-    """Every registered component, by kind and name."""
+    """Every registered component, by kind and name.
+
+    Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
+    """
     return [_ENTRIES[k][n] for k in KINDS for n in sorted(_ENTRIES[k])]
 
 
@@ -103,6 +116,8 @@ def lookup(kind: str, name: str) -> Callable[..., Any]:
     ------
     ValueError
         When ``name`` is not registered; the message lists the registered names.
+
+    Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
     """
     entry = _ENTRIES.get(kind, {}).get(name)
     if entry is None:
