@@ -88,8 +88,10 @@ def _evaluate(args) -> int:
     rep["weights_sha256"], rep["weights_info"] = file_sha256(det.weights), det.info
     print(format_report(rep))
     if rep["unknown_categories"]:
-        print(f"categories outside the vocabulary (counted as background): "
-              f"{rep['unknown_categories']}")  # fmt: skip
+        print(
+            f"categories outside the vocabulary (counted as background): "
+            f"{rep['unknown_categories']}"
+        )
     if args.out:
         js, md = write_report(rep, args.out)
         print(f"wrote {js} and {md}")

@@ -175,8 +175,10 @@ def house_frames(seed: int, cfg: DataConfig, categories: tuple[str, ...]) -> Fra
     Introduced in notebook 04.
     """
     spec = generate_scene(int(seed))
-    cls_of = {o["id"]: categories.index(o["category"]) + 1 if o["category"] in categories
-              else 0 for o in spec.objects}  # fmt: skip
+    cls_of = {
+        o["id"]: categories.index(o["category"]) + 1 if o["category"] in categories else 0
+        for o in spec.objects
+    }
     rng = np.random.default_rng([int(cfg.frame_seed), int(seed)])
     h, w = (int(v) for v in cfg.size_px)
     n = int(cfg.frames_per_house)
@@ -188,8 +190,9 @@ def house_frames(seed: int, cfg: DataConfig, categories: tuple[str, ...]) -> Fra
     try:
         world.add_scene(spec)
         for i, (cam, yaw, hfov) in enumerate(_poses(spec, n, cfg, rng)):
-            rgb[i], d, ids = world.render_view(cam, yaw, hfov_deg=hfov, size=(h, w),
-                                               scene_id=spec.scene_id)  # fmt: skip
+            rgb[i], d, ids = world.render_view(
+                cam, yaw, hfov_deg=hfov, size=(h, w), scene_id=spec.scene_id
+            )
             depth[i] = d.astype(np.float16)
             sem[i], inst[i] = _relabel(ids, cls_of)
     finally:

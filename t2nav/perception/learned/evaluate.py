@@ -31,14 +31,26 @@ from t2nav.perception.learned.metrics import (
 )
 from t2nav.worlds.generate import SPLITS
 
-__all__ = ["DISTANCE_BINS", "SIZE_BINS", "THRESHOLD_GRID", "best_threshold", "evaluate",
-           "evaluate_frames", "format_report", "split_seeds"]  # fmt: skip
+__all__ = [
+    "DISTANCE_BINS",
+    "SIZE_BINS",
+    "THRESHOLD_GRID",
+    "best_threshold",
+    "evaluate",
+    "evaluate_frames",
+    "format_report",
+    "split_seeds",
+]
 
 #: (name, low, high) of the object-size bins, as a share of the frame's pixels.
 SIZE_BINS = (("small <0.5%", 0.0, 0.005), ("medium 0.5-3%", 0.005, 0.03), ("large >3%", 0.03, 1.01))
 #: (name, low, high) of the distance bins, median mask depth in metres.
-DISTANCE_BINS = (("<1.5 m", 0.0, 1.5), ("1.5-3 m", 1.5, 3.0), ("3-5 m", 3.0, 5.0),
-                 (">5 m", 5.0, math.inf))  # fmt: skip
+DISTANCE_BINS = (
+    ("<1.5 m", 0.0, 1.5),
+    ("1.5-3 m", 1.5, 3.0),
+    ("3-5 m", 3.0, 5.0),
+    (">5 m", 5.0, math.inf),
+)
 
 
 #: Score thresholds of the precision / recall sweep (``report["sweep"]``).
@@ -125,8 +137,13 @@ def _summary(preds, n_gt: int, op: float) -> dict:
     return {"ap50": res["ap"], "precision": prec, "recall": rec, "n_gt": n_gt, "n_det": len(keep)}
 
 
-def evaluate_frames(detector, frames: FrameSet, operating_threshold: float,
-                    min_pixels_fraction: float = 0.0015, batch: int = 8) -> dict:  # fmt: skip
+def evaluate_frames(
+    detector,
+    frames: FrameSet,
+    operating_threshold: float,
+    min_pixels_fraction: float = 0.0015,
+    batch: int = 8,
+) -> dict:
     """The report of ``detector`` (with ``detect_batch`` or ``detect``) on ``frames``.
 
     Returns
@@ -147,15 +164,23 @@ def evaluate_frames(detector, frames: FrameSet, operating_threshold: float,
     h, w = frames.rgb.shape[1:3]
     op = float(operating_threshold)
     preds, gts, pairs = _collect(dets, frames, max(int(min_pixels_fraction * h * w), 4), op)
-    per_cat = {c: _summary([p for p in preds if p[0] == c], sum(g[0] == c for g in gts), op)
-               for c in frames.categories}  # fmt: skip
+    per_cat = {
+        c: _summary([p for p in preds if p[0] == c], sum(g[0] == c for g in gts), op)
+        for c in frames.categories
+    }
 
     def binned(bins, axis):
         out = {}
         for b, (name, _, _) in enumerate(bins):
             sub = [p for p in preds if p[axis] == b]
-            aps = [_summary([p for p in sub if p[0] == c], sum(g[0] == c and g[axis - 2] == b
-                   for g in gts), op)["ap50"] for c in frames.categories]  # fmt: skip
+            aps = [
+                _summary(
+                    [p for p in sub if p[0] == c],
+                    sum(g[0] == c and g[axis - 2] == b for g in gts),
+                    op,
+                )["ap50"]
+                for c in frames.categories
+            ]
             s = _summary(sub, sum(g[axis - 2] == b for g in gts), op)
             s["ap50"] = float(np.nanmean(aps)) if not all(np.isnan(aps)) else float("nan")
             out[name] = s
@@ -166,19 +191,32 @@ def evaluate_frames(detector, frames: FrameSet, operating_threshold: float,
     for t in THRESHOLD_GRID:  # pooled precision / recall / F1 against the score threshold
         q = _summary(preds, len(gts), float(t))
         f1 = 2 * q["precision"] * q["recall"] / max(q["precision"] + q["recall"], 1e-12)
-        sweep.append({"threshold": float(t), "precision": q["precision"],
-                      "recall": q["recall"], "f1": f1 if q["n_det"] and gts else 0.0})  # fmt: skip
+        sweep.append(
+            {
+                "threshold": float(t),
+                "precision": q["precision"],
+                "recall": q["recall"],
+                "f1": f1 if q["n_det"] and gts else 0.0,
+            }
+        )
     aps = [v["ap50"] for v in per_cat.values() if v["n_gt"] > 0]
     overall["ap50"] = float(np.mean(aps)) if aps else float("nan")
     counts, rows, cols = confusion_matrix(pairs, frames.categories)
-    return {"overall": overall, "per_category": per_cat, "per_size": binned(SIZE_BINS, 3),
-            "per_distance": binned(DISTANCE_BINS, 4), "frames": len(frames),
-            "operating_threshold": op, "sweep": sweep,
-            "confusion": {"rows": rows, "cols": cols, "counts": counts.tolist()}}  # fmt: skip
+    return {
+        "overall": overall,
+        "per_category": per_cat,
+        "per_size": binned(SIZE_BINS, 3),
+        "per_distance": binned(DISTANCE_BINS, 4),
+        "frames": len(frames),
+        "operating_threshold": op,
+        "sweep": sweep,
+        "confusion": {"rows": rows, "cols": cols, "counts": counts.tolist()},
+    }
 
 
-def evaluate(detector, seeds, frames_per_house: int = 24, frame_seed: int = 1, cache_dir=None,
-             progress=None) -> dict:  # fmt: skip
+def evaluate(
+    detector, seeds, frames_per_house: int = 24, frame_seed: int = 1, cache_dir=None, progress=None
+) -> dict:
     """Render frames of houses ``seeds`` and evaluate a
     :class:`~t2nav.perception.learned.detector.LearnedDetector` on them.
 
@@ -188,10 +226,15 @@ def evaluate(detector, seeds, frames_per_house: int = 24, frame_seed: int = 1, c
 
     Introduced in notebook 04.
     """
-    cfg = DataConfig(seeds=tuple(int(s) for s in seeds), frames_per_house=int(frames_per_house),
-                     camera_jitter_fraction=0.0, frame_seed=int(frame_seed))  # fmt: skip
-    frames = render_frames(cfg, cache_dir=cache_dir, categories=detector.categories,
-                           progress=progress)  # fmt: skip
+    cfg = DataConfig(
+        seeds=tuple(int(s) for s in seeds),
+        frames_per_house=int(frames_per_house),
+        camera_jitter_fraction=0.0,
+        frame_seed=int(frame_seed),
+    )
+    frames = render_frames(
+        cfg, cache_dir=cache_dir, categories=detector.categories, progress=progress
+    )
     op = getattr(detector, "operating_threshold", 0.3)
     rep = evaluate_frames(detector, frames, op)
     rep["houses"] = [int(s) for s in seeds]
@@ -206,12 +249,17 @@ def _fmt(v) -> str:
 def format_report(rep: dict) -> str:
     """Plain-text tables of a report (percentages). Introduced in notebook 04."""
     lines = [f"{rep['frames']} frames, operating threshold {rep['operating_threshold']:.2f}"]
-    for title, key in (("category", "per_category"), ("object size", "per_size"),
-                       ("distance", "per_distance")):  # fmt: skip
+    for title, key in (
+        ("category", "per_category"),
+        ("object size", "per_size"),
+        ("distance", "per_distance"),
+    ):
         lines.append(f"\n{title:<16} AP50  prec   rec   n_gt  n_det")
         for name, s in list(rep[key].items()) + [("all", rep["overall"])]:
-            lines.append(f"{name:<16}{_fmt(s['ap50'])} {_fmt(s['precision'])} "
-                         f"{_fmt(s['recall'])} {s['n_gt']:6d} {s['n_det']:6d}")  # fmt: skip
+            lines.append(
+                f"{name:<16}{_fmt(s['ap50'])} {_fmt(s['precision'])} "
+                f"{_fmt(s['recall'])} {s['n_gt']:6d} {s['n_det']:6d}"
+            )
     conf = rep["confusion"]
     width = max(len(c) for c in conf["cols"] + conf["rows"]) + 1
     lines.append("\nconfusion (rows: ground truth, columns: predicted)")

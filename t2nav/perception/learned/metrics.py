@@ -40,8 +40,9 @@ def mask_iou(pred: np.ndarray, gt: np.ndarray) -> np.ndarray:
     return np.where(union > 0, inter / np.maximum(union, 1), 0.0)
 
 
-def match_frame(pred_labels, pred_scores, iou: np.ndarray, gt_labels, gt_ignore,
-                thr: float = 0.5) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+def match_frame(
+    pred_labels, pred_scores, iou: np.ndarray, gt_labels, gt_ignore, thr: float = 0.5
+) -> tuple[np.ndarray, np.ndarray]:
     """Same-category greedy matching of one frame.
 
     Parameters

@@ -28,8 +28,10 @@ def _table(title: str, rows: dict, overall: dict | None) -> list[str]:
     ]
     items = list(rows.items()) + ([("**all**", overall)] if overall is not None else [])
     for name, s in items:
-        out.append(f"| {name} | {_pct(s['ap50'])} | {_pct(s['precision'])} | "
-                   f"{_pct(s['recall'])} | {s['n_gt']} | {s['n_det']} |")  # fmt: skip
+        out.append(
+            f"| {name} | {_pct(s['ap50'])} | {_pct(s['precision'])} | "
+            f"{_pct(s['recall'])} | {s['n_gt']} | {s['n_det']} |"
+        )
     return out + [""]
 
 
@@ -52,34 +54,51 @@ def format_markdown(rep: dict) -> str:
         lines.append(f"- threshold calibration: houses {c['houses']}, F1 {c['f1']:.3f}")
     if info.get("train_seconds") is not None:
         minutes = info["train_seconds"] / 60
-        lines.append(f"- training: {info.get('steps')} steps on {info.get('frames')} frames, "
-                     f"{minutes:.1f} min with {info.get('threads')} torch thread(s)")  # fmt: skip
+        lines.append(
+            f"- training: {info.get('steps')} steps on {info.get('frames')} frames, "
+            f"{minutes:.1f} min with {info.get('threads')} torch thread(s)"
+        )
     if rep.get("unknown_categories"):
         lines.append(
             f"- categories outside the vocabulary (background): {rep['unknown_categories']}"
         )
-    lines += ["", "mask AP50, precision and recall in percent; precision and recall at the "
-              "operating threshold.", ""]  # fmt: skip
+    lines += [
+        "",
+        "mask AP50, precision and recall in percent; precision and recall at the "
+        "operating threshold.",
+        "",
+    ]
     lines += ["## Per category", ""] + _table("category", rep["per_category"], rep["overall"])
     lines += ["## Per object size (share of the frame)", ""]
     lines += _table("size", rep["per_size"], None)
     lines += ["## Per distance (median mask depth)", ""]
     lines += _table("distance", rep["per_distance"], None)
     conf = rep["confusion"]
-    lines += ["## Confusion matrix", "",
-              "Rows: ground truth (`background`: detections matching no object); columns: "
-              "predicted (`missed`: no detection with IoU >= 0.5); class-agnostic matching at "
-              "the operating threshold.", "",
-              "| | " + " | ".join(conf["cols"]) + " |",
-              "|---|" + "---:|" * len(conf["cols"])]  # fmt: skip
+    lines += [
+        "## Confusion matrix",
+        "",
+        "Rows: ground truth (`background`: detections matching no object); columns: "
+        "predicted (`missed`: no detection with IoU >= 0.5); class-agnostic matching at "
+        "the operating threshold.",
+        "",
+        "| | " + " | ".join(conf["cols"]) + " |",
+        "|---|" + "---:|" * len(conf["cols"]),
+    ]
     for r, row in zip(conf["rows"], conf["counts"]):
         lines.append(f"| {r} | " + " | ".join(str(v) for v in row) + " |")
     if rep.get("sweep"):
-        lines += ["", "## Score-threshold sweep (pooled)", "",
-                  "| threshold | precision | recall | F1 |", "|---:|---:|---:|---:|"]  # fmt: skip
+        lines += [
+            "",
+            "## Score-threshold sweep (pooled)",
+            "",
+            "| threshold | precision | recall | F1 |",
+            "|---:|---:|---:|---:|",
+        ]
         for s in rep["sweep"]:
-            lines.append(f"| {s['threshold']:.2f} | {_pct(s['precision'])} | "
-                         f"{_pct(s['recall'])} | {_pct(s['f1'])} |")  # fmt: skip
+            lines.append(
+                f"| {s['threshold']:.2f} | {_pct(s['precision'])} | "
+                f"{_pct(s['recall'])} | {_pct(s['f1'])} |"
+            )
     return "\n".join(lines) + "\n"
 
 

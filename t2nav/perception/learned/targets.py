@@ -42,8 +42,14 @@ def upsample(t: torch.Tensor, size: tuple[int, int]) -> torch.Tensor:
     return up[..., : size[0], : size[1]]
 
 
-def build_targets(sem: torch.Tensor, inst: torch.Tensor, sigma_px: float, offset_scale_px: float,
-                  grid_hw: tuple[int, int], small_object_weight: float = 3.0) -> dict:  # fmt: skip
+def build_targets(
+    sem: torch.Tensor,
+    inst: torch.Tensor,
+    sigma_px: float,
+    offset_scale_px: float,
+    grid_hw: tuple[int, int],
+    small_object_weight: float = 3.0,
+) -> dict:
     """Targets of a batch.
 
     Parameters
@@ -63,8 +69,9 @@ def build_targets(sem: torch.Tensor, inst: torch.Tensor, sigma_px: float, offset
     """
     b, h, w = inst.shape
     flat = (inst + 256 * torch.arange(b).view(b, 1, 1)).reshape(-1)
-    ys, xs = torch.meshgrid(torch.arange(h, dtype=torch.float32),
-                            torch.arange(w, dtype=torch.float32), indexing="ij")  # fmt: skip
+    ys, xs = torch.meshgrid(
+        torch.arange(h, dtype=torch.float32), torch.arange(w, dtype=torch.float32), indexing="ij"
+    )
     ys, xs = ys.expand(b, h, w).reshape(-1), xs.expand(b, h, w).reshape(-1)
     n = 256 * b
     count = torch.bincount(flat, minlength=n).float()

@@ -91,8 +91,9 @@ def train_step(model, opt, data: dict, cfg: TrainConfig, step: int) -> dict:
     x = preprocess(rgb)
     grid = (x.shape[-2] // STRIDE, x.shape[-1] // STRIDE)
     m = cfg.model
-    tgt = build_targets(sem, inst, m.centre_sigma_px, m.offset_scale_px, grid,
-                        cfg.small_object_weight)  # fmt: skip
+    tgt = build_targets(
+        sem, inst, m.centre_sigma_px, m.offset_scale_px, grid, cfg.small_object_weight
+    )
     model.train()
     out = model(x)
     loss = losses(out, tgt)
@@ -159,8 +160,10 @@ class AdamW:
 
 
 def _optimizer(model: LiteSegNet, cfg: TrainConfig) -> AdamW:
-    groups = [(model.head_parameters(), cfg.lr),
-              (model.backbone_parameters(), cfg.lr * cfg.backbone_lr_factor)]  # fmt: skip
+    groups = [
+        (model.head_parameters(), cfg.lr),
+        (model.backbone_parameters(), cfg.lr * cfg.backbone_lr_factor),
+    ]
     return AdamW(groups, weight_decay=cfg.weight_decay)
 
 
@@ -186,12 +189,19 @@ def _calibrate(path: Path, cfg: TrainConfig, cache, say) -> None:
         "seconds": round(time.perf_counter() - t0, 1),
     }
     torch.save(ck, path)
-    say(f"score threshold {thr:.2f} (F1 {row['f1']:.3f} on held-out train houses "
-        f"{list(cfg.holdout_seeds)}, {rep['frames']} frames)")  # fmt: skip
+    say(
+        f"score threshold {thr:.2f} (F1 {row['f1']:.3f} on held-out train houses "
+        f"{list(cfg.holdout_seeds)}, {rep['frames']} frames)"
+    )
 
 
-def train(cfg: TrainConfig, frames: FrameSet | None = None, cache_dir=None, progress=print,
-          resume: bool = True) -> Path:  # fmt: skip
+def train(
+    cfg: TrainConfig,
+    frames: FrameSet | None = None,
+    cache_dir=None,
+    progress=print,
+    resume: bool = True,
+) -> Path:
     """Train the detector of ``cfg``; returns the path of the exported ``detector.pt``.
 
     Parameters
@@ -248,16 +258,26 @@ def train(cfg: TrainConfig, frames: FrameSet | None = None, cache_dir=None, prog
                 log.flush()
                 say(" ".join(f"{k}={v}" for k, v in row.items()))
             if done % cfg.checkpoint_every == 0 or done == cfg.steps:
-                ck = {"config": conf, "categories": list(frames.categories), "step": done,
-                      "seconds": spent + time.perf_counter() - t1, "model": model.state_dict(),
-                      "optim": opt.state_dict()}  # fmt: skip
+                ck = {
+                    "config": conf,
+                    "categories": list(frames.categories),
+                    "step": done,
+                    "seconds": spent + time.perf_counter() - t1,
+                    "model": model.state_dict(),
+                    "optim": opt.state_dict(),
+                }
                 torch.save(ck, out_dir / "last.tmp")
                 (out_dir / "last.tmp").replace(last)
         log.close()
-        info = {"steps": cfg.steps, "frames": len(frames), "train_seconds": round(
-            spent + time.perf_counter() - t1, 1), "data_seconds": round(t_data, 1),
+        info = {
+            "steps": cfg.steps,
+            "frames": len(frames),
+            "train_seconds": round(spent + time.perf_counter() - t1, 1),
+            "data_seconds": round(t_data, 1),
             "final_loss": {k: round(v, 4) for k, v in loss.items()},
-            "threads": int(cfg.threads), "torch": torch.__version__}  # fmt: skip
+            "threads": int(cfg.threads),
+            "torch": torch.__version__,
+        }
         path = out_dir / "detector.pt"
         torch.save(export_state(model.eval(), frames.categories, conf, info), path)
         if cfg.holdout_seeds:
