@@ -183,17 +183,18 @@ def test_window_storage_observations_and_oldest_drop():
     m = mem(K=2)
     for t in range(3):
         m.add(snap([[0.1 * t, 0, 0]], ["chair"]), t)
-    assert len(m) == 2 and m.n_tracks == 1 and m.newest() is m.snaps[-1]
-    obs = m.observations(0)
+    w = m.window  # the memory's storage: observations, dropping the oldest
+    assert len(m) == len(w) == 2 and m.n_tracks == 1 and w.newest() is w.snaps[-1]
+    obs = w.observations(0)
     assert [(s.t, i) for s, i in obs] == [(1.0, 0), (2.0, 0)]
-    assert [s.seq for s in m.snaps] == [1, 2]
-    assert m.snaps[0].src.size == 0 and m.snaps[0].prev.tolist() == [-1]  # edges from t=0 gone
-    old = m.drop_oldest()
-    assert old.t == 1.0 and len(m) == 1 and [s.t for s, _ in m.observations(0)] == [2.0]
+    assert [s.seq for s in w.snaps] == [1, 2]
+    assert w.snaps[0].src.size == 0 and w.snaps[0].prev.tolist() == [-1]  # edges from t=0 gone
+    old = w.drop_oldest()
+    assert old.t == 1.0 and len(m) == 1 and [s.t for s, _ in w.observations(0)] == [2.0]
     with pytest.raises(ValueError, match="track 5"):
-        m.observations(5)
+        w.observations(5)
     with pytest.raises(ValueError, match="empty"):
-        mem().newest()
+        mem().window.newest()
 
 
 def test_window_of_one():
@@ -354,6 +355,16 @@ def test_from_config_and_empty_snapshots():
     out = m.add(snap([[0, 0, 0]], ["a"]), 1)
     assert out["new_tracks"] == [0]
     assert m.add(nx.Graph(), 2)["edges"].shape == (0, 2)
+
+
+def test_defaults_come_from_the_config_and_parameters_are_read_only():
+    m, cfg = TemporalGraphMemory(), TeRMConfig()
+    got = (m.K, m.gamma, m.lam, m.tau, m.alpha, m.sigma_p, m.normalize_features, m.assignment)
+    want = (cfg.K, cfg.gamma, cfg.lam, cfg.tau, cfg.alpha, cfg.sigma_p_m)
+    assert got == want + (cfg.normalize_features, cfg.assignment)
+    with pytest.raises(AttributeError):
+        m.tau = 0.1  # the linker already holds tau: a silent change would not apply
+    assert m.dynamics.window is m.window
 
 
 # ---------------------------------------------------------------- bad input

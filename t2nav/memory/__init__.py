@@ -2,9 +2,11 @@
 
 - :mod:`t2nav.memory.snapshot`: scene-graph snapshots from arrays (:func:`make_snapshot`).
 - :mod:`t2nav.memory.similarity`: ``sim`` and the temporal edge weight, vectorised.
-- :mod:`t2nav.memory.temporal`: :class:`TemporalGraphMemory`, linking and adding snapshots,
-  built on :mod:`t2nav.memory.window` (storage, tracks, temporal edges) and
-  :mod:`t2nav.memory.dynamics` (velocity, prediction, retrieval, instance consistency).
+- :mod:`t2nav.memory.temporal`: :class:`TemporalGraphMemory`, adding snapshots; it owns a
+  :class:`~t2nav.memory.linking.SnapshotLinker` (temporal edges, track assignment), a
+  :class:`~t2nav.memory.window.SnapshotWindow` (storage, tracks, temporal edges) and a
+  :class:`~t2nav.memory.dynamics.TrackDynamics` (velocity, prediction, retrieval, instance
+  consistency) and forwards their accessors.
 - :mod:`t2nav.memory.beliefs`: the belief rule the agent folds TeRM into (notebook 05).
 - :mod:`t2nav.memory.plot`: figures for notebook 01.
 - :mod:`t2nav.memory.config`: :class:`TeRMConfig` and the reasons for the defaults the paper

@@ -1,15 +1,24 @@
-"""Velocity, prediction, retrieval and instance consistency over the window.
+"""Velocity, prediction, retrieval and instance consistency over a snapshot window.
 
-:class:`TrackDynamics` extends the window (:class:`t2nav.memory.window.SnapshotWindow`, read
-through its public accessors only) with what turns stored tracks into the paper's outputs
-(section 4.2, "Velocity Estimations"):
+:class:`TrackDynamics` reads a :class:`t2nav.memory.window.SnapshotWindow` through its public
+accessors only (``observations``, ``newest``, ``snaps``, ``gamma``, ``len``) and turns the
+stored tracks into the paper's outputs (section 4.2, "Velocity Estimations");
+:class:`t2nav.memory.TemporalGraphMemory` owns one and forwards to it.
 
-- ``velocity``: ``(p^t - p^(t-1)) / dt`` along a track. The paper prints
-  ``p^t - p^(t-1) / dt``; the parentheses are missing (an erratum), since as printed only the
-  older position is divided by dt.
-- ``predict(k)``: ``p + k * v`` for the newest snapshot's nodes; no velocity, no motion.
-- ``retrieve``: every ``(t, p)`` of a label in a time window.
-- ``consistency``: the decayed accumulated evidence of a track, ``sum gamma^age * w``.
+- **Velocity.** ``v = (p^t - p^{t-1}) / dt`` along a track. The paper prints
+  ``p^t - p^{t-1} / dt``; the missing parentheses are an erratum (as printed only the
+  older position would be divided). ``span = n > 1`` uses the observation ``n`` snapshots back
+  (or the track's oldest one in the window), averaging out position noise; ``span = 1`` is the
+  paper. The paper indexes velocity by label (``v_{l_i}``); the kit keeps one per track,
+  since two chairs do not share a velocity.
+- **Prediction.** ``p + k * v`` for the nodes of the newest snapshot; nodes without a velocity
+  (new tracks) stay where they are.
+- **Retrieval.** Every ``(t, p)`` of a label in a time window.
+- **Consistency (the agent's instance score).** The decayed, accumulated evidence of a track:
+  ``sum over the track's assigned edges of gamma^age * w``, where ``age`` is the age of the
+  edge's newer snapshot and ``w`` already carries one ``gamma``. A track seen once scores 0;
+  one matched in every snapshot with identical appearance approaches ``gamma / (1 - gamma)``.
+  ``normalize=True`` divides by the largest value possible with the window's current length.
 
 Introduced in notebook 01.
 """
@@ -25,12 +34,19 @@ from t2nav.memory.window import SnapshotWindow
 __all__ = ["TrackDynamics"]
 
 
-class TrackDynamics(SnapshotWindow):
-    """A snapshot window with motion, retrieval and consistency; the base of
-    :class:`t2nav.memory.TemporalGraphMemory`.
+class TrackDynamics:
+    """Motion, retrieval and consistency of the tracks stored in a window.
 
     Introduced in notebook 01.
+
+    Parameters
+    ----------
+    window : SnapshotWindow
+        The window read (never modified); the owner adds and drops its snapshots.
     """
+
+    def __init__(self, window: SnapshotWindow) -> None:
+        self.window = window
 
     def velocity(self, track, span: int = 1) -> np.ndarray | None:
         """Velocity ``(p^t - p^{t-span}) / (t - t_{-span})`` of a track, or None if seen once.
@@ -43,7 +59,7 @@ class TrackDynamics(SnapshotWindow):
         (3,) float64 array or None.
         """
         span = self._check_span(span)
-        obs = self.observations(track)
+        obs = self.window.observations(track)
         if len(obs) < 2:
             return None
         (s1, i1), (s0, i0) = obs[-1], obs[-1 - min(span, len(obs) - 1)]
@@ -58,14 +74,14 @@ class TrackDynamics(SnapshotWindow):
     def velocities(self, span: int = 1) -> np.ndarray:
         """(N, 3) velocities of the newest snapshot's nodes (NaN rows: no velocity), m per t."""
         span = self._check_span(span)
-        cur = self.newest()
+        cur = self.window.newest()
         n = len(cur.nodes)
         back_p = np.full((n, 3), np.nan)
         back_t = np.full(n, np.nan)
         j = np.arange(n)
         snap = cur
-        for k in range(1, min(span, len(self) - 1) + 1):
-            older = self.snaps[-1 - k]
+        for k in range(1, min(span, len(self.window) - 1) + 1):
+            older = self.window.snaps[-1 - k]
             j = np.where(j >= 0, snap.prev[np.maximum(j, 0)], -1) if n else j
             ok = j >= 0
             if not ok.any():
@@ -87,7 +103,7 @@ class TrackDynamics(SnapshotWindow):
         if not (isinstance(k, (int, float, np.integer, np.floating)) and k >= 0):
             raise ValueError(f"k must be a number >= 0, got {k!r}")
         v = np.nan_to_num(self.velocities(span), nan=0.0)
-        return self.newest().pos + float(k) * v
+        return self.window.newest().pos + float(k) * v
 
     def retrieve(self, label, t_min=None, t_max=None) -> list[tuple[float, np.ndarray]]:
         """All ``(t, p)`` observations of ``label`` with ``t_min <= t <= t_max``, oldest first.
@@ -99,7 +115,7 @@ class TrackDynamics(SnapshotWindow):
         if lo > hi:
             raise ValueError(f"t_min must be <= t_max, got t_min={t_min!r}, t_max={t_max!r}")
         out = []
-        for s in self.snaps:
+        for s in self.window.snaps:
             if lo <= s.t <= hi and len(s.nodes):
                 for i in np.flatnonzero(s.labels == label):
                     out.append((s.t, s.pos[i].copy()))
@@ -111,30 +127,30 @@ class TrackDynamics(SnapshotWindow):
         ``normalize=True`` divides by the value of a track matched in every snapshot of the
         window with identical appearance, giving a number in [0, 1].
         """
-        obs = self.observations(track)
-        newest = self.snaps[-1].seq
+        obs = self.window.observations(track)
+        newest = self.window.snaps[-1].seq
         total = 0.0
         for s, i in obs:
-            total += self.gamma ** (newest - s.seq) * s.link_w[i]
+            total += self.window.gamma ** (newest - s.seq) * s.link_w[i]
         return total / self._max_consistency() if normalize else total
 
     def _max_consistency(self) -> float:
-        n = len(self)
+        n = len(self.window)
         if n < 2:
             return math.inf
-        return float(np.sum(self.gamma ** np.arange(1, n)))
+        return float(np.sum(self.window.gamma ** np.arange(1, n)))
 
     def current_consistency(self, normalize: bool = False) -> np.ndarray:
         """(N,) :meth:`consistency` of the track of each node of the newest snapshot."""
-        cur = self.newest()
+        cur = self.window.newest()
         n = len(cur.nodes)
         total = cur.link_w.copy()
         j, snap = np.arange(n), cur
-        for k in range(1, len(self)):
+        for k in range(1, len(self.window)):
             j = np.where(j >= 0, snap.prev[np.maximum(j, 0)], -1) if n else j
             ok = j >= 0
             if not ok.any():
                 break
-            snap = self.snaps[-1 - k]
-            total[ok] += self.gamma**k * snap.link_w[j[ok]]
+            snap = self.window.snaps[-1 - k]
+            total[ok] += self.window.gamma**k * snap.link_w[j[ok]]
         return total / self._max_consistency() if normalize else total

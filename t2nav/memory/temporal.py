@@ -6,36 +6,16 @@ What it does, and the choices the paper leaves open:
   and every temporal edge into or out of it, so memory is bounded by ``K`` snapshots.
   Snapshot ages ``k = 0, 1, ...`` count snapshots back from the newest (the paper's
   ``G_{t-k}``) and weigh ``gamma^k``.
-- **Temporal edges.** On :meth:`TemporalGraphMemory.add`, every pair (node ``i`` of the previous
-  snapshot, node ``j`` of the new one) with ``sim > tau`` gets an edge
-  ``(w_ij, dt) = (gamma * exp(-lam * ||f_i - f_j||), t - t_prev)``. Only consecutive
-  snapshots are linked, as in the paper: an object missed for one snapshot starts a new track.
-  Features are L2-normalised before ``||f_i - f_j||`` when ``normalize_features`` is on (the
-  default, so ``lam`` does not depend on the encoder's scale; a zero vector stays zero).
-  Edges are stored as arrays per snapshot, not as networkx edges, so that ``add`` stays a
-  few vectorised numpy calls; :meth:`TemporalGraphMemory.to_networkx` builds the graph.
-  Feature distances are computed for the linked pairs only (``sim > tau`` first), exactly
-  when edges are sparse and as ``||a||^2 + ||b||^2 - 2 a.b`` (float64) when they are dense.
-  The dense product uses ``np.einsum`` rather than ``@``: multithreaded BLAS on a busy 2-core
-  machine took up to 48 ms for this 50 x 1280 x 50 product (0.34 ms when idle).
-- **Tracks (not in the paper).** Which node at ``t`` is which node at ``t - 1`` comes from a
-  one-to-one assignment among the temporal edges that maximises the summed similarity
-  (``scipy.optimize.linear_sum_assignment`` with non-edges scored 0, which is a maximum-weight
-  bipartite matching because every edge scores > tau >= 0). ``assignment="joint"`` scores
-  edges by ``sim * exp(-lam * Delta)`` instead. An unmatched node opens a new track id.
-- **Velocity.** ``v = (p^t - p^{t-1}) / dt`` along a track. The paper prints
-  ``p^t - p^{t-1} / dt``; the missing parentheses are an erratum (as printed only the
-  older position would be divided). ``span = n > 1`` uses the observation ``n`` snapshots back
-  (or the track's oldest one in the window), averaging out position noise; ``span = 1`` is the
-  paper. The paper indexes velocity by label (``v_{l_i}``); the kit keeps one per track,
-  since two chairs do not share a velocity.
-- **Prediction.** ``p + k * v`` for the nodes of the newest snapshot; nodes without a velocity
-  (new tracks) stay where they are.
-- **Consistency (the agent's instance score).** The decayed, accumulated evidence of a track:
-  ``sum over the track's assigned edges of gamma^age * w``, where ``age`` is the age of the
-  edge's newer snapshot and ``w`` already carries one ``gamma``. A track seen once scores 0;
-  one matched in every snapshot with identical appearance approaches ``gamma / (1 - gamma)``.
-  ``normalize=True`` divides by the largest value possible with the window's current length.
+- **Temporal edges and tracks.** :meth:`TemporalGraphMemory.add` links each new snapshot to
+  the previous one: an edge for every pair with ``sim > tau``, weighted
+  ``gamma * exp(-lam * ||f_i - f_j||)``, and a one-to-one track assignment among the edges
+  (:mod:`t2nav.memory.linking` gives the formulas and the choices the paper leaves open).
+- **Composition.** The memory owns three parts and forwards their accessors, so callers use
+  the memory alone: a :class:`t2nav.memory.linking.SnapshotLinker` (``linker``: temporal edges
+  and track ids of each new graph), a :class:`t2nav.memory.window.SnapshotWindow` (``window``:
+  storage, tracks, temporal edges, the networkx view) and a
+  :class:`t2nav.memory.dynamics.TrackDynamics` (``dynamics``: velocity, prediction, retrieval,
+  instance consistency, documented there).
 
 Introduced in notebook 01.
 """
@@ -47,35 +27,16 @@ from typing import Any
 
 import networkx as nx
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
-from t2nav.memory.config import ASSIGNMENTS, TeRMConfig
+from t2nav.memory.config import TeRMConfig
 from t2nav.memory.dynamics import TrackDynamics
-from t2nav.memory.similarity import norm_distances, similarity
-from t2nav.memory.snapshot import snapshot_arrays
-from t2nav.memory.window import EMPTY_F, EMPTY_I, Snap
+from t2nav.memory.linking import SnapshotLinker
+from t2nav.memory.window import SnapshotWindow
 
 __all__ = ["TemporalGraphMemory"]
 
 
-def _check_params(K, gamma, lam, tau, alpha, sigma_p, assignment) -> None:
-    if isinstance(K, bool) or not isinstance(K, (int, np.integer)) or K < 1:
-        raise ValueError(f"K must be an integer >= 1, got {K!r}")
-    if not 0.0 < gamma < 1.0:
-        raise ValueError(f"gamma must be in (0, 1), got {gamma!r}")
-    if not lam > 0.0:
-        raise ValueError(f"lam must be > 0, got {lam!r}")
-    if not 0.0 <= tau <= 1.0:
-        raise ValueError(f"tau must be in [0, 1], got {tau!r}")
-    if not 0.0 <= alpha <= 1.0:
-        raise ValueError(f"alpha must be in [0, 1], got {alpha!r}")
-    if not sigma_p > 0.0:
-        raise ValueError(f"sigma_p must be > 0 metres, got {sigma_p!r}")
-    if assignment not in ASSIGNMENTS:
-        raise ValueError(f"assignment must be one of {ASSIGNMENTS}, got {assignment!r}")
-
-
-class TemporalGraphMemory(TrackDynamics):
+class TemporalGraphMemory:
     """Sliding window of the last ``K`` scene-graph snapshots with temporal edges and tracks.
 
     Parameters
@@ -97,29 +58,34 @@ class TemporalGraphMemory(TrackDynamics):
     assignment : {"similarity", "joint"}
         Score the one-to-one track assignment maximises.
 
+    Attributes
+    ----------
+    linker : SnapshotLinker
+        Builds each added graph's record: temporal edges into the previous one, track ids.
+    window : SnapshotWindow
+        The stored snapshots (read them; the memory adds and drops).
+    dynamics : TrackDynamics
+        Velocity, prediction, retrieval and consistency over ``window``.
+
     Introduced in notebook 01.
     """
 
     def __init__(
         self,
-        K: int = 100,
-        gamma: float = 0.95,
+        K: int = TeRMConfig.K,
+        gamma: float = TeRMConfig.gamma,
         lam: float = TeRMConfig.lam,
         tau: float = TeRMConfig.tau,
         alpha: float = TeRMConfig.alpha,
         sigma_p: float = TeRMConfig.sigma_p_m,
-        normalize_features: bool = True,
-        assignment: str = "similarity",
+        normalize_features: bool = TeRMConfig.normalize_features,
+        assignment: str = TeRMConfig.assignment,
     ) -> None:
-        _check_params(K, gamma, lam, tau, alpha, sigma_p, assignment)
-        super().__init__(K=int(K), gamma=float(gamma))
-        self.lam, self.tau = float(lam), float(tau)
-        self.alpha, self.sigma_p = float(alpha), float(sigma_p)
-        self.normalize_features, self.assignment = bool(normalize_features), assignment
-        self._next_track = 0
-        self._dim: int | None = None
-        self._last_f64 = np.zeros((0, 0))
-        self._last_sqn = EMPTY_F
+        self.window = SnapshotWindow(K=K, gamma=gamma)  # checks K and gamma; the linker the rest
+        self.linker = SnapshotLinker(
+            gamma, lam, tau, alpha, sigma_p, normalize_features, assignment=assignment
+        )
+        self.dynamics = TrackDynamics(self.window)
 
     @classmethod
     def from_config(cls, config: TeRMConfig) -> TemporalGraphMemory:
@@ -134,6 +100,50 @@ class TemporalGraphMemory(TrackDynamics):
             normalize_features=config.normalize_features,
             assignment=config.assignment,
         )
+
+    # ------------------------------------------------------------------ parameters (read-only)
+    @property
+    def K(self) -> int:
+        """Snapshots kept."""
+        return self.window.K
+
+    @property
+    def gamma(self) -> float:
+        """Temporal discount per snapshot of age."""
+        return self.window.gamma
+
+    @property
+    def lam(self) -> float:
+        """Appearance decay rate of edge weights, per unit feature distance."""
+        return self.linker.lam
+
+    @property
+    def tau(self) -> float:
+        """Minimum similarity for a temporal edge."""
+        return self.linker.tau
+
+    @property
+    def alpha(self) -> float:
+        """Weight of label agreement in the similarity."""
+        return self.linker.alpha
+
+    @property
+    def sigma_p(self) -> float:
+        """Spatial decay length of the similarity, metres."""
+        return self.linker.sigma_p
+
+    @property
+    def normalize_features(self) -> bool:
+        """Whether features are L2-normalised before their distances."""
+        return self.linker.normalize_features
+
+    @property
+    def assignment(self) -> str:
+        """Score the one-to-one track assignment maximises."""
+        return self.linker.assignment
+
+    def __len__(self) -> int:
+        return len(self.window)
 
     # ------------------------------------------------------------------ adding
     def add(self, snapshot: nx.Graph, t: float) -> dict[str, Any]:
@@ -158,45 +168,22 @@ class TemporalGraphMemory(TrackDynamics):
             left the window (or None).
         """
         t = self._check_time(t)
-        nodes, pos, feat, labels = snapshot_arrays(snapshot, dim=self._dim)
-        n = len(nodes)
-        if n and self._dim is None:
-            self._dim = int(feat.shape[1])
-        f64 = feat.astype(np.float64)
-        if self.normalize_features and n:
-            norms = np.linalg.norm(f64, axis=1)
-            f64 /= np.where(norms > 0.0, norms, 1.0)[:, None]
-        sqn = np.einsum("nd,nd->n", f64, f64)
-        s = Snap()
-        s.t, s.graph, s.nodes = t, snapshot, nodes
-        s.index = {node: i for i, node in enumerate(nodes)}
-        s.pos, s.labels = pos, labels  # features stay in the graph; only the newest in float64
-        s.prev = np.full(n, -1, dtype=np.int64)
-        s.link_w = np.zeros(n)
-        s.track = np.full(n, -1, dtype=np.int64)
-        s.src, s.dst, s.w, s.sim = EMPTY_I, EMPTY_I, EMPTY_F, EMPTY_F
-        last = self.snaps[-1] if len(self) else None
-        s.dt = t - last.t if last is not None else math.nan
-        if last is not None and n and len(last.nodes):
-            self._link(last, s, f64, sqn)
-        new = np.flatnonzero(s.track < 0)
-        s.track[new] = np.arange(self._next_track, self._next_track + new.size)
-        self._next_track += int(new.size)
-        self.append(s)
-        self._last_f64, self._last_sqn = f64, sqn
+        last = self.window.snaps[-1] if len(self) else None
+        s, new_tracks = self.linker.link(snapshot, t, last)
+        self.window.append(s)
         out = {
             "t": t,
             "dt": None if last is None else s.dt,
-            "nodes": nodes,
+            "nodes": s.nodes,
             "edges": np.stack([s.src, s.dst], axis=1),
             "similarity": s.sim,
             "weight": s.w,
             "track": s.track.copy(),
             "prev": s.prev.copy(),
-            "assignment": dict(zip(nodes, s.track.tolist())),
-            "new_tracks": s.track[new].tolist(),
+            "assignment": dict(zip(s.nodes, s.track.tolist())),
+            "new_tracks": new_tracks,
         }
-        out["dropped_t"] = self.drop_oldest().t if len(self) > self.K else None
+        out["dropped_t"] = self.window.drop_oldest().t if len(self) > self.K else None
         return out
 
     def _check_time(self, t) -> float:
@@ -206,41 +193,9 @@ class TemporalGraphMemory(TrackDynamics):
             raise ValueError(f"t must be a number, got {t!r}") from None
         if not math.isfinite(t):
             raise ValueError(f"t must be finite, got {t!r}")
-        if len(self) and t <= self.snaps[-1].t:
-            raise ValueError(f"t must increase: got t={t} after t={self.snaps[-1].t}")
+        if len(self) and t <= self.window.snaps[-1].t:
+            raise ValueError(f"t must increase: got t={t} after t={self.window.snaps[-1].t}")
         return t
-
-    def _link(self, last: Snap, s: Snap, f64: np.ndarray, sqn: np.ndarray) -> None:
-        sim = similarity(last.pos, last.labels, s.pos, s.labels, self.alpha, self.sigma_p)
-        mask = sim > self.tau
-        src, dst = np.nonzero(mask)
-        if src.size == 0:
-            return
-        rows_any = np.flatnonzero(mask.any(axis=1))
-        cols_any = np.flatnonzero(mask.any(axis=0))
-        pos_r = np.searchsorted(rows_any, src)
-        pos_c = np.searchsorted(cols_any, dst)
-        prev_f = self._last_f64
-        delta = np.zeros((rows_any.size, cols_any.size))
-        if 4 * src.size <= delta.size:  # sparse edges: exact distances of the linked pairs only
-            diff = prev_f[src] - f64[dst]
-            delta[pos_r, pos_c] = np.sqrt(np.einsum("ed,ed->e", diff, diff))
-        else:  # dense edges: all linked rows x columns at once, without BLAS threads
-            a, b = prev_f[rows_any], f64[cols_any]
-            delta = norm_distances(a, b, self._last_sqn[rows_any], sqn[cols_any])
-        appear = np.exp(-self.lam * delta)
-        sub_sim = sim[np.ix_(rows_any, cols_any)]
-        sub_mask = mask[np.ix_(rows_any, cols_any)]
-        score = sub_sim * appear if self.assignment == "joint" else sub_sim
-        r, c = linear_sum_assignment(np.where(sub_mask, score, 0.0), maximize=True)
-        keep = sub_mask[r, c]
-        r, c = r[keep], c[keep]
-        weight = self.gamma * appear
-        s.src, s.dst = src, dst
-        s.sim, s.w = sim[src, dst], weight[pos_r, pos_c]
-        s.prev[cols_any[c]] = rows_any[r]
-        s.track[cols_any[c]] = last.track[rows_any[r]]
-        s.link_w[cols_any[c]] = weight[r, c]
 
     def memory_report(self) -> dict[str, Any]:
         """Size of the window: counts and bytes.
@@ -252,17 +207,98 @@ class TemporalGraphMemory(TrackDynamics):
         snapshot's float64 features) and
         ``snapshot_feature_bytes`` (features still referenced by the stored graphs).
         """
+        snaps = self.window.snaps
         graph_bytes = 0
-        for s in self.snaps:
+        for s in snaps:
             for _, d in s.graph.nodes(data=True):
                 graph_bytes += np.asarray(d["f"]).nbytes
         return {
             "n_snapshots": len(self),
             "K": self.K,
-            "n_nodes": int(sum(len(s.nodes) for s in self.snaps)),
-            "n_temporal_edges": int(sum(s.src.size for s in self.snaps)),
-            "n_tracks": self.n_tracks,
-            "feature_dim": self._dim,
-            "array_bytes": int(sum(s.nbytes() for s in self.snaps) + self._last_f64.nbytes),
+            "n_nodes": int(sum(len(s.nodes) for s in snaps)),
+            "n_temporal_edges": int(sum(s.src.size for s in snaps)),
+            "n_tracks": self.window.n_tracks,
+            "feature_dim": self.linker.dim,
+            "array_bytes": int(sum(s.nbytes() for s in snaps) + self.linker.feature_bytes),
             "snapshot_feature_bytes": int(graph_bytes),
         }
+
+    # ------------------------------------------------------------------ reading the window
+    @property
+    def n_tracks(self) -> int:
+        """Number of tracks with an observation in the window."""
+        return self.window.n_tracks
+
+    @property
+    def times(self) -> np.ndarray:
+        """(n,) float array: the time of every snapshot in the window, oldest first."""
+        return self.window.times
+
+    @property
+    def tracks(self) -> dict[int, list[tuple[float, Any]]]:
+        """{track id: [(t, node key), ...] oldest first}; see :attr:`SnapshotWindow.tracks`."""
+        return self.window.tracks
+
+    @property
+    def current_nodes(self) -> list:
+        """Node keys of the newest snapshot, in the order of :meth:`predict`."""
+        return self.window.current_nodes
+
+    @property
+    def current_positions(self) -> np.ndarray:
+        """(N, 3) float64 positions of the newest snapshot's nodes, metres (a copy)."""
+        return self.window.current_positions
+
+    @property
+    def current_labels(self) -> np.ndarray:
+        """(N,) labels of the newest snapshot's nodes."""
+        return self.window.current_labels
+
+    def snapshot(self, t) -> nx.Graph:
+        """The scene graph added at time ``t``."""
+        return self.window.snapshot(t)
+
+    def snapshot_weights(self) -> np.ndarray:
+        """(n,) float array ``gamma^k`` of each snapshot, oldest first (newest has k = 0)."""
+        return self.window.snapshot_weights()
+
+    def track_of(self, t, node) -> int:
+        """Track id of ``node`` of the snapshot at time ``t``."""
+        return self.window.track_of(t, node)
+
+    def track_history(self, track) -> dict[str, Any]:
+        """Observations of ``track``; see :meth:`SnapshotWindow.track_history`."""
+        return self.window.track_history(track)
+
+    def temporal_edges(self, t) -> dict[str, Any]:
+        """Edges into the snapshot at ``t``; see :meth:`SnapshotWindow.temporal_edges`."""
+        return self.window.temporal_edges(t)
+
+    def to_networkx(self) -> nx.Graph:
+        """The whole window as one graph; see :meth:`SnapshotWindow.to_networkx`."""
+        return self.window.to_networkx()
+
+    # ------------------------------------------------------------------ dynamics of the tracks
+    def velocity(self, track, span: int = 1) -> np.ndarray | None:
+        """(3,) velocity of a track or None; see :meth:`TrackDynamics.velocity`."""
+        return self.dynamics.velocity(track, span=span)
+
+    def velocities(self, span: int = 1) -> np.ndarray:
+        """(N, 3) velocities of the newest snapshot's nodes; see :class:`TrackDynamics`."""
+        return self.dynamics.velocities(span=span)
+
+    def predict(self, k: float, span: int = 1) -> np.ndarray:
+        """(N, 3) positions ``p + k * v`` after ``k`` time units; see :class:`TrackDynamics`."""
+        return self.dynamics.predict(k, span=span)
+
+    def retrieve(self, label, t_min=None, t_max=None) -> list[tuple[float, np.ndarray]]:
+        """All ``(t, p)`` of ``label`` with ``t_min <= t <= t_max``; see :class:`TrackDynamics`."""
+        return self.dynamics.retrieve(label, t_min=t_min, t_max=t_max)
+
+    def consistency(self, track, normalize: bool = False) -> float:
+        """Decayed evidence ``sum gamma^age * w`` of a track; see :class:`TrackDynamics`."""
+        return self.dynamics.consistency(track, normalize=normalize)
+
+    def current_consistency(self, normalize: bool = False) -> np.ndarray:
+        """(N,) :meth:`consistency` of each node of the newest snapshot."""
+        return self.dynamics.current_consistency(normalize=normalize)

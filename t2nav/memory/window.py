@@ -3,13 +3,14 @@
 Each snapshot in the window is kept as arrays (positions, labels, track ids, the index of the
 node each continues, and its incoming temporal edges), next to the networkx graph it came
 from. Features are not copied: they stay in the snapshot graphs, which the memory references
-(do not modify a snapshot after adding it); only the newest snapshot's features are also held,
-normalised and in float64, for linking the next one.
+(do not modify a snapshot after adding it); only the newest snapshot's features are also held
+by the linker, normalised and in float64, for linking the next one.
 
 This module holds that record, its storage (append, drop the oldest, tracks) and the accessors
 that only read it: times, snapshots, tracks, temporal edges and a networkx view of the whole
-window. :mod:`t2nav.memory.dynamics` derives velocities, predictions, retrieval and consistency
-from the public accessors; :mod:`t2nav.memory.temporal` links and adds snapshots.
+window. :mod:`t2nav.memory.linking` builds each :class:`Snap`, :mod:`t2nav.memory.temporal`
+adds it, and :mod:`t2nav.memory.dynamics` derives velocities, predictions, retrieval and
+consistency from the public accessors.
 
 Introduced in notebook 01.
 """
@@ -67,13 +68,18 @@ class SnapshotWindow:
     Parameters
     ----------
     K : int
-        Snapshots kept (the caller drops the oldest once there are more).
+        Snapshots kept, >= 1 (the caller drops the oldest once there are more).
     gamma : float
-        Temporal discount per snapshot of age.
+        Temporal discount per snapshot of age, in (0, 1).
     """
 
     def __init__(self, K: int, gamma: float) -> None:
-        self.K, self.gamma = K, gamma
+        if isinstance(K, bool) or not isinstance(K, (int, np.integer)) or K < 1:
+            raise ValueError(f"K must be an integer >= 1, got {K!r}")
+        if not 0.0 < gamma < 1.0:
+            raise ValueError(f"gamma must be in (0, 1), got {gamma!r}")
+        self.K = int(K)
+        self.gamma = float(gamma)
         self._window: deque[Snap] = deque()
         self._tracks: dict[int, deque[tuple[int, int]]] = {}  # track -> (snapshot seq, node)
         self._by_t: dict[float, int] = {}
