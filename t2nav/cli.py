@@ -13,8 +13,8 @@ import sys
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "doctor": ("t2nav.doctor", "report which components work here and how to get the rest"),
     "data": ("t2nav.data", "list or verify the shipped data registry"),
-    "episodes": ("t2nav.worlds.cli", "generate or validate instance-image-nav episode splits"),
-    "worlds": ("t2nav.worlds.mesh.cli", "export the embedded houses as HM3D-style mesh scenes"),
+    "episodes": ("t2nav.worlds.cli.episodes", "generate, verify or validate the episode splits"),
+    "worlds": ("t2nav.worlds.cli.worlds", "export the embedded houses as HM3D-style mesh scenes"),
     "run": ("t2nav.evaluation.cli_run", "run the agent on one episode and save its log"),
     "evaluate": ("t2nav.evaluation.cli_evaluate", "run a configuration on a split (resumable)"),
     "tables": ("t2nav.evaluation.cli_tables", "write Table I and II from result files"),

@@ -12,7 +12,7 @@ from t2nav.agent import AgentConfig, T2NavAgent
 from t2nav.graphs.matching import MatchResult
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
-from t2nav.worlds.toyworld import two_room_world
+from t2nav.worlds.toy import two_room_world
 
 
 def room_with_two_openings():

@@ -12,7 +12,7 @@ from t2nav.core.contracts import Action
 from t2nav.graphs.scene_graph import ObjectNode
 from t2nav.navigation.verification import Verifier, framing_turn, replay_threshold
 from t2nav.perception.detectors import Detection
-from t2nav.worlds.toyworld import two_room_world
+from t2nav.worlds.toy import two_room_world
 
 
 def toy(name="full", **overrides):

@@ -234,14 +234,14 @@ def test_scripted_agent_reaches_goal_mostly():
 
 def toy_world(world_config, **kwargs):
     """World factory: the agent package's two-room ray-cast test world (not a benchmark)."""
-    from t2nav.worlds.toyworld import two_room_world
+    from t2nav.worlds.toy import two_room_world
 
     return two_room_world(world_config)[0]
 
 
 def toy_episodes() -> list:
     """The toy world's episodes, with the ``scene_id`` the runner keys lines by."""
-    from t2nav.worlds.toyworld import two_room_world
+    from t2nav.worlds.toy import two_room_world
 
     eps = two_room_world()[1]
     for ep in eps:

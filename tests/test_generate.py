@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from t2nav.core.frames import quaternion_to_yaw  # noqa: E402
-from t2nav.worlds.cli import main  # noqa: E402
+from t2nav.worlds.cli.episodes import main  # noqa: E402
 from t2nav.worlds.config import WorldConfig  # noqa: E402
 from t2nav.worlds.episodes import load_split, split_path  # noqa: E402
 from t2nav.worlds.generate import (  # noqa: E402

@@ -21,7 +21,7 @@ from t2nav.worlds.scene import load_scene  # noqa: E402
 
 @pytest.fixture(scope="module")
 def out(tmp_path_factory):
-    from t2nav.worlds.mesh.cli import main
+    from t2nav.worlds.cli.worlds import main
 
     d = tmp_path_factory.mktemp("mesh_export")
     assert main(["export", "--split", "ci", "--out", str(d)]) == 0  # exports, then validates

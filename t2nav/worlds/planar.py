@@ -5,7 +5,7 @@
 position ``(x, z)`` on a floor at height ``y``, the heading ``yaw`` (habitat's convention: 0
 looks along -z, ``turn_left`` adds ``turn_angle_deg``), the episode-frame pose, the step
 budget and the action semantics. A world supplies ``move(pos (2,), step (2,)) -> (pos,
-collided)`` (its collision model, e.g. :func:`t2nav.worlds.minihouse.motion.move_forward` on
+collided)`` (its collision model, e.g. :func:`t2nav.worlds.motion.move_forward` on
 its free-space predicate) and renders its own observation.
 
 Introduced in notebook 05.

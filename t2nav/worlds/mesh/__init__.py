@@ -3,7 +3,7 @@
 Submodules: :mod:`.semantic` (HM3D ``semantic.txt``), :mod:`.objmesh` (MiniWorld OBJ assets),
 :mod:`.export` (the embedded houses as GLB + semantic files), :mod:`.loader` (GLB reading),
 :mod:`.navmap` (navigability and motion from the mesh), :mod:`.render` (moderngl, EGL),
-:mod:`.world` (:class:`MeshWorld`), :mod:`.cli` (``t2nav worlds export``).
+:mod:`.world` (:class:`MeshWorld`); ``t2nav worlds export`` is :mod:`t2nav.worlds.cli.worlds`.
 trimesh and moderngl are imported only inside the functions that need them, so this package
 imports with the core dependencies alone (MiniWorld's assets are read only by the export).
 

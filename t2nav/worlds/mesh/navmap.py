@@ -18,7 +18,7 @@ from the visual mesh's triangles:
 
 Motion (the counterpart of habitat's navmesh ``try_step``) moves the agent disk along the
 step while it stays navigable: the embedded houses' own path check,
-:func:`t2nav.worlds.minihouse.motion.advance`, on :meth:`NavMap.navigable` as the free-space
+:func:`t2nav.worlds.motion.advance`, on :meth:`NavMap.navigable` as the free-space
 predicate (the whole path sampled, so it never tunnels through a wall). When blocked with
 sliding on, the rest of the move is tried along the wall tangent (perpendicular to the
 clearance gradient at the contact) and along the two axes, and the end point closest to the
@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-from t2nav.worlds.minihouse.motion import advance
+from t2nav.worlds.motion import advance
 
 __all__ = ["NavMap"]
 

@@ -1,9 +1,10 @@
 """The embedded backend: :class:`MiniHouseWorld`, instance-image navigation in MiniWorld houses.
 
-Modules: :mod:`~t2nav.worlds.minihouse.world` (the World), ``motion`` (collisions and
-sliding), ``scenes`` (specs and renderers of loaded scenes), ``render`` (the two-pass
-renderer), ``rooms`` (MiniWorld room geometry), ``gl`` (headless contexts, textures, frame
-buffers) and ``gym`` (a gymnasium wrapper, imported on first use of ``MiniHouseGymEnv``).
+Modules: :mod:`~t2nav.worlds.minihouse.world` (the World), ``scenes`` (specs and renderers
+of loaded scenes), ``render`` (the two-pass renderer), ``rooms`` (MiniWorld room geometry),
+``gl`` (headless contexts, textures, frame buffers) and ``gym`` (a gymnasium wrapper, imported
+on first use of ``MiniHouseGymEnv``). Motion and the agent state are shared with MeshWorld
+(:mod:`t2nav.worlds.motion`, :mod:`t2nav.worlds.planar`).
 
 Introduced in notebook 05.
 """

@@ -22,7 +22,7 @@ Conventions and choices
 - Motion: deterministic, no noise. ``move_forward`` moves ``forward_step_m`` along the
   heading unless the agent disk (``agent_radius_m``) would touch a wall or a floor-standing
   object footprint; blocked moves advance to the contact and slide
-  (:mod:`t2nav.worlds.minihouse.motion`). ``collided`` is True whenever the full move was not
+  (:mod:`t2nav.worlds.motion`). ``collided`` is True whenever the full move was not
   made. Turns never collide.
 - Episode end: STOP, or ``max_steps`` actions. Stepping after the end raises RuntimeError.
 - Bad episodes: ``reset`` raises ValueError naming the episode file (when it lies under
@@ -59,9 +59,9 @@ from t2nav.core.contracts import GoalImage, Observation
 from t2nav.core.frames import quaternion_to_yaw, vertical_fov_deg, wrap_angle
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.episodes import episode_origin, episodes_root, find_goal, scene_basename
-from t2nav.worlds.minihouse.motion import disk_free, move_forward
 from t2nav.worlds.minihouse.render import SceneRenderer
 from t2nav.worlds.minihouse.scenes import SceneCache, SceneState
+from t2nav.worlds.motion import disk_free, move_forward
 from t2nav.worlds.planar import PlanarAgent
 from t2nav.worlds.scene import SceneSpec
 

@@ -23,7 +23,7 @@ def raycast(walls, objects, cell_m, cfg, x, y, yaw, width=None, height=None, hfo
     """Render a plan pose: (rgb (H, W, 3) uint8, depth (H, W) float32 m, ids (H, W) int32).
 
     ``walls`` is the (rows, cols) bool wall grid of ``cell_m`` cells (row = y, col = x),
-    ``objects`` the :class:`~t2nav.worlds.toyworld.ToyObject` cylinders, ``cfg`` the
+    ``objects`` the :class:`~t2nav.worlds.toy.world.ToyObject` cylinders, ``cfg`` the
     :class:`~t2nav.worlds.config.WorldConfig`; ``(x, y, yaw)`` is the camera's plan pose (m,
     m, rad counter-clockwise from +x); ``width``, ``height`` (px) and ``hfov`` (deg) default
     to the config's.

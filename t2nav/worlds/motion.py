@@ -1,4 +1,4 @@
-"""The embedded houses' motion model: a disk moving through free space, blocked and sliding.
+"""The motion model of MiniHouseWorld and MeshWorld: a disk moving through free space, sliding.
 
 Free space is a predicate ``is_free(xz (n, 2)) -> (n,) bool`` on agent-centre positions; for a
 :class:`~t2nav.worlds.scene.SceneSpec` it is :func:`disk_free` (the agent disk touches no wall

@@ -24,11 +24,11 @@ Choices
 - Instance ids: HM3D's semantic sensor returns per-pixel ``semantic_id`` values, the same
   numbering as InstanceImageNav's ``goal_object_id``; they are passed through as int32 with
   0 = nothing (HM3D's 0 is unannotated). ``Observation.categories`` is the scene's id ->
-  category table (:func:`~t2nav.worlds.habitat_support.semantic_categories`, HM3D names
+  category table (:func:`~t2nav.worlds.habitat.categories.semantic_categories`, HM3D names
   mapped to the goal categories), every step.
 - Goal images are rendered from each image goal's own camera (position, rotation, hfov,
   image_dimensions) by temporary sensors that are removed right after
-  (:func:`~t2nav.worlds.habitat_support.render_with_temporary_sensors`), as habitat-lab's
+  (:func:`~t2nav.worlds.habitat.sensors.render_with_temporary_sensors`), as habitat-lab's
   ``InstanceImageGoalSensor`` does.
 - Geodesic distance: ``MultiGoalShortestPath`` from the agent to all view points of the goal
   (habitat-lab's ``DistanceToGoal`` with ``distance_to: VIEW_POINTS``).
@@ -45,17 +45,11 @@ import numpy as np
 from t2nav.core.contracts import Action, GoalImage, Observation
 from t2nav.core.frames import quaternion_to_yaw, world_to_episode
 from t2nav.worlds.config import UNIGOAL, WorldConfig
-from t2nav.worlds.habitat_support import (
-    GOAL_SENSOR_UUIDS,
-    INSTALL_HINT,
-    habitat_available,
-    has_gpu,
-    import_habitat_sim,
-    render_with_temporary_sensors,
-    semantic_categories,
-)
+from t2nav.worlds.habitat.categories import semantic_categories
+from t2nav.worlds.habitat.install import has_gpu, import_habitat_sim
+from t2nav.worlds.habitat.sensors import GOAL_SENSOR_UUIDS, render_with_temporary_sensors
 
-__all__ = ["INSTALL_HINT", "HabitatWorld", "habitat_available", "import_habitat_sim"]
+__all__ = ["HabitatWorld"]
 
 
 class HabitatWorld:

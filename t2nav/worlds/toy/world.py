@@ -33,9 +33,12 @@ from skimage.graph import MCP_Geometric
 from t2nav.core.contracts import Action, GoalImage, Observation
 from t2nav.core.frames import world_to_episode, wrap_angle
 from t2nav.worlds.config import WorldConfig
-from t2nav.worlds.toyrender import raycast
+from t2nav.worlds.toy.render import raycast
 
-__all__ = ["ToyEpisode", "ToyObject", "ToyWorld", "habitat_pose", "two_room_world"]
+__all__ = ["CELL_M", "ToyEpisode", "ToyObject", "ToyWorld", "habitat_pose", "two_room_world"]
+
+#: Side in metres of the plan's square cells (walls, free space and geodesic distances).
+CELL_M = 0.05
 
 
 def habitat_pose(x: float, y: float, yaw: float) -> tuple[np.ndarray, float]:
@@ -91,7 +94,7 @@ class ToyWorld:
         self,
         walls: np.ndarray,
         objects: list[ToyObject],
-        cell_m: float = 0.05,
+        cell_m: float = CELL_M,
         config: WorldConfig | None = None,
     ) -> None:
         self.walls = np.asarray(walls, dtype=bool)
@@ -236,7 +239,7 @@ def two_room_world(config: WorldConfig | None = None, permute_ids=None) -> tuple
 
     Introduced in notebook 05.
     """
-    cell = 0.05
+    cell = CELL_M
     H, W = int(4.4 / cell), int(8.4 / cell)
     walls = np.zeros((H, W), bool)
     t = 4  # 0.2 m walls
