@@ -8,6 +8,10 @@ import numpy as np
 
 from t2nav.core.frames import intrinsics_for, vertical_fov_deg
 
+#: Scenes a world keeps loaded (renderers, meshes, maps) before dropping the oldest (design:
+#: memory on a 2-core machine; a split visits its scenes in order).
+MAX_CACHED_SCENES = 4
+
 
 @dataclass(frozen=True)
 class WorldConfig:
@@ -62,8 +66,13 @@ class WorldConfig:
                 raise ValueError(f"WorldConfig.{name} must be >= 1, got {getattr(self, name)!r}")
         if not 0.0 < self.hfov_deg < 180.0:
             raise ValueError(f"WorldConfig.hfov_deg must be in (0, 180), got {self.hfov_deg!r}")
-        for name in ("forward_step_m", "turn_angle_deg", "agent_radius_m", "depth_max_m",
-                     "geodesic_cell_m"):  # fmt: skip
+        for name in (
+            "forward_step_m",
+            "turn_angle_deg",
+            "agent_radius_m",
+            "depth_max_m",
+            "geodesic_cell_m",
+        ):
             if not float(getattr(self, name)) > 0.0:
                 raise ValueError(f"WorldConfig.{name} must be > 0, got {getattr(self, name)!r}")
 
@@ -87,8 +96,9 @@ class WorldConfig:
         Introduced in notebook 05.
         """
         if name not in PROFILES:
-            raise ValueError(f"WorldConfig.profile: name must be one of {sorted(PROFILES)}, "
-                             f"got {name!r}")  # fmt: skip
+            raise ValueError(
+                f"WorldConfig.profile: name must be one of {sorted(PROFILES)}, got {name!r}"
+            )
         return PROFILES[name]
 
 
@@ -97,10 +107,19 @@ class WorldConfig:
 #: clipped to [0.5, 5] m, ``allow_sliding: False``. The benchmark's own success radius is
 #: 0.1 m; the kit scores at the paper's 1.0 m (and reports others, t2nav.evaluation).
 HABITAT_IIN = WorldConfig(
-    width_px=640, height_px=480, hfov_deg=79.0, camera_height_m=0.88, agent_height_m=0.88,
-    agent_radius_m=0.18, forward_step_m=0.25, turn_angle_deg=30.0, max_steps=1000,
-    depth_min_m=0.5, depth_max_m=5.0, allow_sliding=False,
-)  # fmt: skip
+    width_px=640,
+    height_px=480,
+    hfov_deg=79.0,
+    camera_height_m=0.88,
+    agent_height_m=0.88,
+    agent_radius_m=0.18,
+    forward_step_m=0.25,
+    turn_angle_deg=30.0,
+    max_steps=1000,
+    depth_min_m=0.5,
+    depth_max_m=5.0,
+    allow_sliding=False,
+)
 
 #: UniGoal, the paper's baseline, as its instance-image-nav YAML sets it: RGB-D 480 x 640
 #: (portrait: 480 wide, 640 tall) at HFOV 79 deg, camera 0.88 m, radius 0.10 m, forward
@@ -109,10 +128,19 @@ HABITAT_IIN = WorldConfig(
 #: ``t2nav reproduce --dataset hm3d`` uses this profile: the paper's T^2-Nav runs on UniGoal,
 #: so its Table I numbers come from UniGoal's embodiment, not habitat-lab's benchmark.
 UNIGOAL = WorldConfig(
-    width_px=480, height_px=640, hfov_deg=79.0, camera_height_m=0.88, agent_height_m=0.88,
-    agent_radius_m=0.10, forward_step_m=0.25, turn_angle_deg=15.0, max_steps=1000,
-    depth_min_m=0.0, depth_max_m=30.0, allow_sliding=False,
-)  # fmt: skip
+    width_px=480,
+    height_px=640,
+    hfov_deg=79.0,
+    camera_height_m=0.88,
+    agent_height_m=0.88,
+    agent_radius_m=0.10,
+    forward_step_m=0.25,
+    turn_angle_deg=15.0,
+    max_steps=1000,
+    depth_min_m=0.0,
+    depth_max_m=30.0,
+    allow_sliding=False,
+)
 
 #: The named profiles (``WorldConfig.profile(name)``); "embedded" is ``WorldConfig()``.
 PROFILES: dict[str, WorldConfig] = {

@@ -34,6 +34,8 @@ from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from t2nav.worlds.config import WorldConfig
+
 __all__ = ["GeodesicMap"]
 
 # (dr, dc) moves with the cells each one passes over (that must be free too).
@@ -87,7 +89,12 @@ class GeodesicMap:
         self._nearest = None
 
     @classmethod
-    def from_scene(cls, spec, cell_m: float = 0.05, agent_radius_m: float = 0.10) -> GeodesicMap:
+    def from_scene(
+        cls,
+        spec,
+        cell_m: float = WorldConfig.geodesic_cell_m,
+        agent_radius_m: float = WorldConfig.agent_radius_m,
+    ) -> GeodesicMap:
         """Build from a scene spec's ``free_space(cell_m, agent_radius_m)``."""
         free, origin, cell = spec.free_space(cell_m=cell_m, agent_radius_m=agent_radius_m)
         return cls(free, origin, cell)

@@ -21,6 +21,7 @@ import numpy as np
 from matplotlib.patches import Polygon
 
 from t2nav.core.frames import heading_vector, quaternion_to_yaw
+from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.scene import object_to_world
 
 __all__ = ["plot_topdown"]
@@ -52,7 +53,7 @@ def plot_topdown(
     ax=None,
     show_free: bool = True,
     labels: bool = True,
-    agent_radius_m: float = 0.10,
+    agent_radius_m: float = WorldConfig.agent_radius_m,
 ):
     """Draw a house from above.
 
@@ -76,21 +77,34 @@ def plot_topdown(
         _, ax = plt.subplots(figsize=(6, 6))
     x0, x1, z0, z1 = spec.bounds()
     if show_free:
-        free, origin, cell = spec.free_space(cell_m=0.05, agent_radius_m=agent_radius_m)
+        free, origin, cell = spec.free_space(
+            cell_m=WorldConfig.geodesic_cell_m, agent_radius_m=agent_radius_m
+        )
         h, w = free.shape
         extent = (origin[0], origin[0] + w * cell, origin[1] + h * cell, origin[1])
         ax.imshow(
-            np.where(free, 0.93, 1.0), cmap="gray", vmin=0, vmax=1, extent=extent, zorder=0,
+            np.where(free, 0.93, 1.0),
+            cmap="gray",
+            vmin=0,
+            vmax=1,
+            extent=extent,
+            zorder=0,
             interpolation="nearest",
-        )  # fmt: skip
+        )
     for seg in spec.wall_segments():
         ax.plot(seg[:, 0], seg[:, 1], color="k", lw=2.0, solid_capstyle="butt", zorder=2)
     if labels:
         for r in spec.rooms:
             ax.text(
-                0.5 * (r["min_x"] + r["max_x"]), r["min_z"] + 0.25, r.get("name", str(r["id"])),
-                ha="center", va="top", fontsize=8, color="0.45", zorder=1,
-            )  # fmt: skip
+                0.5 * (r["min_x"] + r["max_x"]),
+                r["min_z"] + 0.25,
+                r.get("name", str(r["id"])),
+                ha="center",
+                va="top",
+                fontsize=8,
+                color="0.45",
+                zorder=1,
+            )
     goal_id = getattr(goal, "object_id", None)
     goal_cat = getattr(goal, "object_category", None)
     for o in spec.objects:
@@ -112,9 +126,14 @@ def plot_topdown(
         )
         if labels:
             ax.text(
-                o["position"][0], o["position"][2], f"{o['category']}\n{o['id']}",
-                ha="center", va="center", fontsize=8, zorder=5,
-            )  # fmt: skip
+                o["position"][0],
+                o["position"][2],
+                f"{o['category']}\n{o['id']}",
+                ha="center",
+                va="center",
+                fontsize=8,
+                zorder=5,
+            )
     if goal is not None:
         vp = np.array([v.agent_state.position for v in goal.view_points], dtype=float)
         if len(vp):
@@ -130,8 +149,17 @@ def plot_topdown(
         ax.scatter(t[-1:, 0], tz[-1:], s=25, color="tab:blue", zorder=8)
     if episode is not None:
         sx, sz = episode.start_position[0], episode.start_position[2]
-        ax.scatter([sx], [sz], s=60, marker="s", facecolors="none", edgecolors="tab:green", lw=2,
-                   zorder=8, label="start")  # fmt: skip
+        ax.scatter(
+            [sx],
+            [sz],
+            s=60,
+            marker="s",
+            facecolors="none",
+            edgecolors="tab:green",
+            lw=2,
+            zorder=8,
+            label="start",
+        )
         _arrow(ax, (sx, sz), episode.start_yaw, "tab:green")
         ax.set_title(
             f"{episode.scene_id} ep {episode.episode_id}: {episode.object_category} "

@@ -93,8 +93,10 @@ def _validate(args) -> int:
     )
     look = [e.info["lookalike"] for e in ds.episodes if "lookalike" in e.info]
     if look:
-        print(f"{args.split}: {sum(look)}/{len(look)} look-alike episodes "
-              f"({100 * np.mean(look):.1f}%)")  # fmt: skip
+        print(
+            f"{args.split}: {sum(look)}/{len(look)} look-alike episodes "
+            f"({100 * np.mean(look):.1f}%)"
+        )
     folder = split_path(args.split, args.root)
     for f in sorted(folder.rglob("*.json.gz")):
         print(f"{_sha256(f)}  {f}")

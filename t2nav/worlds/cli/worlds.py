@@ -21,14 +21,17 @@ from t2nav.worlds.mesh.world import MeshWorld
 
 def _export(args) -> int:
     out = Path(DATA_DIR) / "mesh_scenes" if args.out is None else Path(args.out)
-    files = export_split(args.split, out, scenes_folder=args.scenes,
-                         episodes_root=args.root, progress=True)  # fmt: skip
+    files = export_split(
+        args.split, out, scenes_folder=args.scenes, episodes_root=args.root, progress=True
+    )
     for f in files:
         print(f)
     if not args.no_check:
         _, ds = MeshWorld.from_split(out / "instance_imagenav", args.split, scenes_dir=out)
-        print(f"{args.split}: {len(ds.episodes)} episodes; every start and view point is "
-              f"navigable in the exported meshes")  # fmt: skip
+        print(
+            f"{args.split}: {len(ds.episodes)} episodes; every start and view point is "
+            f"navigable in the exported meshes"
+        )
     return 0
 
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from t2nav.worlds.config import WorldConfig
+
 __all__ = ["SALT", "SPLITS", "GenerateConfig", "SplitSpec"]
 
 #: Second word of every house's generator seed, ``default_rng((scene seed, SALT))``.
@@ -36,11 +38,15 @@ SPLITS: dict[str, SplitSpec] = {
 class GenerateConfig:
     """Generator constants (see :mod:`t2nav.worlds.generate` for the reasons).
 
+    ``cell_m`` and ``agent_radius_m`` are the embedded worlds' own
+    (:attr:`WorldConfig.geodesic_cell_m`, :attr:`WorldConfig.agent_radius_m`), so the
+    episodes' geodesic distances and navigability are those the worlds measure.
+
     Introduced in notebook 05.
     """
 
-    cell_m: float = 0.05
-    agent_radius_m: float = 0.10
+    cell_m: float = WorldConfig.geodesic_cell_m
+    agent_radius_m: float = WorldConfig.agent_radius_m
     view_radius_m: float = 1.0
     view_spacing_m: float = 0.10
     min_view_points: int = 10

@@ -104,9 +104,12 @@ def scene_episodes(spec, n_episodes: int, render, world_cfg=None, cfg=None):
             object_category=obj["category"],
             view_points=vps,
             image_goals=igs,
-            extra={"object_name": f"{obj['color']} {obj['category']}", "room_id": obj["room"],
-                   "lookalike_ids": look},
-        )  # fmt: skip
+            extra={
+                "object_name": f"{obj['color']} {obj['category']}",
+                "room_id": obj["room"],
+                "lookalike_ids": look,
+            },
+        )
         fields[key] = field
         twins[key] = look
     episodes: list[Episode] = []

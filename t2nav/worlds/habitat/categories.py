@@ -27,14 +27,14 @@ HM3D_TO_KIT: dict[str, str] = {
             "lounge chair",
         ),
         "chair",
-    ),  # fmt: skip
+    ),
     **dict.fromkeys(("sofa", "couch", "sectional sofa", "loveseat", "sofa set"), "sofa"),
     **dict.fromkeys(("bed", "double bed", "single bed", "bunk bed", "king bed"), "bed"),
     **dict.fromkeys(("toilet", "toilet bowl"), "toilet"),
     **dict.fromkeys(
         ("tv", "television", "tv monitor", "tv_monitor", "tv screen", "flat screen tv"),
         "tv_monitor",
-    ),  # fmt: skip
+    ),
     **dict.fromkeys(
         (
             "plant",
@@ -46,8 +46,9 @@ HM3D_TO_KIT: dict[str, str] = {
             "flowerpot",
         ),
         "plant",
-    ),  # fmt: skip
+    ),
 }
+
 
 def kit_category(name: str) -> str:
     """The kit's category of an HM3D-Semantics object name (:data:`HM3D_TO_KIT`, else the

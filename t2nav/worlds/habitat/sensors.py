@@ -10,8 +10,11 @@ from __future__ import annotations
 __all__ = ["GOAL_SENSOR_UUIDS", "remove_sensor", "render_with_temporary_sensors"]
 
 #: uuids of the temporary goal-image sensors (habitat-lab uses one, "instance_imagegoal").
-GOAL_SENSOR_UUIDS = ("instance_imagegoal_rgb", "instance_imagegoal_depth",
-                     "instance_imagegoal_semantic")  # fmt: skip
+GOAL_SENSOR_UUIDS = (
+    "instance_imagegoal_rgb",
+    "instance_imagegoal_depth",
+    "instance_imagegoal_semantic",
+)
 
 
 def remove_sensor(hs, sim, uuid: str) -> None:
@@ -45,8 +48,10 @@ def render_with_temporary_sensors(hs, sim, specs, pose) -> dict:
     out = {}
     try:
         states = {**state.sensor_states, **{spec.uuid: pose for spec in specs}}
-        agent.set_state(hs.agent.AgentState(state.position, state.rotation, sensor_states=states),
-                        infer_sensor_states=False)  # fmt: skip
+        agent.set_state(
+            hs.agent.AgentState(state.position, state.rotation, sensor_states=states),
+            infer_sensor_states=False,
+        )
         for spec in specs:
             sensor = sim._sensors[spec.uuid]
             sensor.draw_observation()

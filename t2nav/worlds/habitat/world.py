@@ -160,8 +160,10 @@ class HabitatWorld:
 
         st = self._hs.SensorType
         hw, hfov = params.image_dimensions, params.hfov
-        specs = [self._camera(u, k, hw, hfov)
-                 for u, k in zip(GOAL_SENSOR_UUIDS, (st.COLOR, st.DEPTH, st.SEMANTIC))]  # fmt: skip
+        specs = [
+            self._camera(u, k, hw, hfov)
+            for u, k in zip(GOAL_SENSOR_UUIDS, (st.COLOR, st.DEPTH, st.SEMANTIC))
+        ]
         pose = SixDOFPose(
             position=np.asarray(params.position, dtype=np.float32),
             rotation=quat_from_coeffs(np.asarray(params.rotation, dtype=np.float64)),

@@ -25,7 +25,8 @@ Geometry (the same as :mod:`t2nav.worlds.minihouse.render` draws, in metres, y u
   its UVs (one glTF mesh per object and texture).
 - Room lighting is baked into the vertex colours (the renderer draws unlit, as habitat draws HM3D):
   MiniWorld's light, ``shade = min(1, 0.75 + 0.5 max(0, n . l))`` with
-  ``l = (0.35, 1, 0.55) / |.|`` (ambient 0.2 + 0.55, diffuse 0.5).
+  ``l`` the normalised :data:`~t2nav.worlds.scene.lighting.LIGHT_DIRECTION` (ambient 0.2 +
+  0.55, diffuse 0.5).
 - Semantic mesh: every face of the visual mesh, painted black (id 0: walls, floor, ceiling)
   or with :func:`~t2nav.worlds.mesh.semantic.id_color` of its object; ``region`` = room id.
 
@@ -45,13 +46,13 @@ from t2nav.worlds.episodes import Dataset, load_split, save_split, scene_basenam
 from t2nav.worlds.mesh.objmesh import load_obj, mesh_dir, texture_image
 from t2nav.worlds.mesh.semantic import SemanticObject, id_color, write_semantic_txt
 from t2nav.worlds.scene import load_scene, object_parts
+from t2nav.worlds.scene.lighting import LIGHT_DIRECTION, LUMA_WEIGHTS, OBJECT_GAIN
 
 __all__ = ["export_scene", "export_split", "scene_folder_name"]
 
 TEX_DENSITY = 512.0  # MiniWorld: texture pixels per metre
-OBJECT_GAIN = 0.8  # as t2nav.worlds.minihouse.render.OBJECT_GAIN (no channel clips)
-LUMA = np.array([0.299, 0.587, 0.114])  # ITU-R 601, Pillow's convert("L")
-_LIGHT = np.array([0.35, 1.0, 0.55]) / np.linalg.norm([0.35, 1.0, 0.55])
+LUMA = np.array(LUMA_WEIGHTS)
+_LIGHT = np.array(LIGHT_DIRECTION) / np.linalg.norm(LIGHT_DIRECTION)
 
 
 def _shade(normals: np.ndarray) -> np.ndarray:
@@ -115,8 +116,14 @@ def _room_surfaces(spec):
                     c = [(a, ylo, at), (b, ylo, at), (b, h, at), (a, h, at)]
                 tris = _quad(*c, n)
                 along = tris[..., 2] if axis == "z" else tris[..., 0]
-                out.append((r["wall_tex"], tris, np.stack([along, tris[..., 1]], -1),
-                            np.array(n, dtype=float)))  # fmt: skip
+                out.append(
+                    (
+                        r["wall_tex"],
+                        tris,
+                        np.stack([along, tris[..., 1]], -1),
+                        np.array(n, dtype=float),
+                    )
+                )
     return out
 
 
@@ -195,8 +202,13 @@ def _soup(tris, colors_rgb01, **kw):
     c = c.reshape(-1, 3) if c.ndim == 3 else np.repeat(c, 3, axis=0)  # per vertex or per face
     col = np.clip(c * 255.0 + 0.5, 0, 255).astype(np.uint8)
     col = np.concatenate([col, np.full((3 * f, 1), 255, np.uint8)], axis=1)
-    return trimesh.Trimesh(vertices=tris.reshape(-1, 3), faces=np.arange(3 * f).reshape(f, 3),
-                           vertex_colors=col, process=False, **kw)  # fmt: skip
+    return trimesh.Trimesh(
+        vertices=tris.reshape(-1, 3),
+        faces=np.arange(3 * f).reshape(f, 3),
+        vertex_colors=col,
+        process=False,
+        **kw,
+    )
 
 
 def build_meshes(spec):
@@ -221,8 +233,9 @@ def build_meshes(spec):
         uv = np.concatenate([p[1] for p in parts]).reshape(-1, 2) * TEX_DENSITY
         uv = uv / np.array([img.width, img.height], dtype=float)
         shade = np.concatenate([np.repeat(_shade(p[2])[None], len(p[0]), 0) for p in parts])
-        mesh = _textured(tris, np.repeat(shade[:, None, None], 3, axis=1).repeat(3, 2), uv, img,
-                         tex)  # fmt: skip
+        mesh = _textured(
+            tris, np.repeat(shade[:, None, None], 3, axis=1).repeat(3, 2), uv, img, tex
+        )
         visual.add_geometry(mesh, geom_name=f"room_{tex}")
         sem_tris.append((tris, np.zeros((len(tris), 3))))
     objs = []
@@ -231,15 +244,18 @@ def build_meshes(spec):
         for k, tex in enumerate(sorted(set(textures), key=str)):  # one mesh per texture
             sel = np.array([t == tex for t in textures])
             name = f"object_{o['id']}" + (f"_{k}" if k else "")
-            mesh = (_soup(tris[sel], cols[sel]) if tex is None else
-                    _textured(tris[sel], cols[sel], uv[sel], grey_texture_image(tex),
-                              name))  # fmt: skip
+            mesh = (
+                _soup(tris[sel], cols[sel])
+                if tex is None
+                else _textured(tris[sel], cols[sel], uv[sel], grey_texture_image(tex), name)
+            )
             visual.add_geometry(mesh, geom_name=name)
         rgb = id_color(o["id"])
         sem_tris.append((tris, np.tile(np.array(rgb, dtype=float) / 255.0, (len(tris), 1))))
         objs.append(SemanticObject(int(o["id"]), rgb, str(o["category"]), int(o.get("room", -1))))
-    semantic = _soup(np.concatenate([t for t, _ in sem_tris]),
-                     np.concatenate([c for _, c in sem_tris]))  # fmt: skip
+    semantic = _soup(
+        np.concatenate([t for t, _ in sem_tris]), np.concatenate([c for _, c in sem_tris])
+    )
     return visual, semantic, objs
 
 

@@ -118,10 +118,15 @@ def load_visual(path: str | Path) -> list[MeshPart]:
             tex, uv = None, None
         informative += cols is not None or tex is not None
         c = (np.ones((len(v), 3), np.float32) if cols is None else cols) * fac
-        parts.append(MeshPart(
-            tris=v[faces].astype(np.float32), colors=c[faces].astype(np.float32),
-            uv=None if uv is None else np.asarray(uv, np.float32)[faces], texture=tex, name=name,
-        ))  # fmt: skip
+        parts.append(
+            MeshPart(
+                tris=v[faces].astype(np.float32),
+                colors=c[faces].astype(np.float32),
+                uv=None if uv is None else np.asarray(uv, np.float32)[faces],
+                texture=tex,
+                name=name,
+            )
+        )
     if not informative:
         raise ValueError(
             f"{path}: scene GLB has no textures and no vertex colours on any of its "

@@ -33,9 +33,15 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
+from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.motion import advance
 
-__all__ = ["NavMap"]
+__all__ = ["NAV_CELL_M", "STEP_HEIGHT_M", "NavMap"]
+
+#: Obstacles lower than this (m) above the floor are stepped over (thresholds, rugs).
+STEP_HEIGHT_M = 0.10
+#: Raster cell (m) of the free-space map: the navigability tolerance.
+NAV_CELL_M = 0.02
 
 
 def _sample_points(tris: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
@@ -71,9 +77,15 @@ class NavMap:
     Introduced in notebook 05.
     """
 
-    def __init__(self, tris, floor_y: float, agent_radius_m: float = 0.10,
-                 agent_height_m: float = 0.88, step_height_m: float = 0.10,
-                 cell_m: float = 0.02) -> None:  # fmt: skip
+    def __init__(
+        self,
+        tris,
+        floor_y: float,
+        agent_radius_m: float = WorldConfig.agent_radius_m,
+        agent_height_m: float = WorldConfig.agent_height_m,
+        step_height_m: float = STEP_HEIGHT_M,
+        cell_m: float = NAV_CELL_M,
+    ) -> None:
         tris = np.asarray(tris, dtype=np.float64)
         self.floor_y, self.cell_m = float(floor_y), float(cell_m)
         self.radius_m, self.tol_m = float(agent_radius_m), float(cell_m)
@@ -110,8 +122,9 @@ class NavMap:
         xz = np.asarray(xz, dtype=float)
         g = (xz - self.origin_xz) / self.cell_m - 0.5
         flat = g.reshape(-1, 2)
-        out = ndimage.map_coordinates(self.clear_m, [flat[:, 1], flat[:, 0]], order=1,
-                                      mode="constant", cval=0.0)  # fmt: skip
+        out = ndimage.map_coordinates(
+            self.clear_m, [flat[:, 1], flat[:, 0]], order=1, mode="constant", cval=0.0
+        )
         return out.reshape(xz.shape[:-1])
 
     def navigable(self, xz) -> np.ndarray:
@@ -130,8 +143,12 @@ class NavMap:
     # --- motion ------------------------------------------------------------------------
     def _normal(self, p: np.ndarray) -> np.ndarray:
         e = self.cell_m
-        g = np.array([self.clearance(p + [e, 0]) - self.clearance(p - [e, 0]),
-                      self.clearance(p + [0, e]) - self.clearance(p - [0, e])])  # fmt: skip
+        g = np.array(
+            [
+                self.clearance(p + [e, 0]) - self.clearance(p - [e, 0]),
+                self.clearance(p + [0, e]) - self.clearance(p - [0, e]),
+            ]
+        )
         n = float(np.linalg.norm(g))
         return g / n if n > 1e-12 else np.zeros(2)
 

@@ -87,11 +87,13 @@ def camera_matrix(position, rotation) -> np.ndarray:
     x, y, z, w = (float(v) for v in rotation)
     n = math.sqrt(x * x + y * y + z * z + w * w)
     x, y, z, w = x / n, y / n, z / n, w / n
-    r = np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])  # fmt: skip
+    r = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     m = np.eye(4)
     m[:3, :3], m[:3, 3] = r, np.asarray(position, dtype=float)
     return m
@@ -122,8 +124,9 @@ class MeshRenderer:
             for p in parts:
                 f = len(p.tris)
                 uv = np.zeros((f, 3, 2), np.float32) if p.uv is None else p.uv
-                data = np.concatenate([p.tris.reshape(-1, 3), p.colors.reshape(-1, 3),
-                                       uv.reshape(-1, 2)], axis=1).astype("f4")  # fmt: skip
+                data = np.concatenate(
+                    [p.tris.reshape(-1, 3), p.colors.reshape(-1, 3), uv.reshape(-1, 2)], axis=1
+                ).astype("f4")
                 key = None
                 if p.texture is not None:
                     key = (p.texture.shape, hashlib.sha1(p.texture.tobytes()).hexdigest())
@@ -141,8 +144,10 @@ class MeshRenderer:
             ids = semantic.face_ids.astype(np.int64)
             col = np.stack([ids & 255, (ids >> 8) & 255, (ids >> 16) & 255], -1) / 255.0
             f = len(ids)
-            data = np.concatenate([semantic.tris.reshape(-1, 3), np.repeat(col, 3, axis=0),
-                                   np.zeros((3 * f, 2))], axis=1).astype("f4")  # fmt: skip
+            data = np.concatenate(
+                [semantic.tris.reshape(-1, 3), np.repeat(col, 3, axis=0), np.zeros((3 * f, 2))],
+                axis=1,
+            ).astype("f4")
             self.id_vao = self._vao(data)
             self._fbs = {}
 
@@ -155,11 +160,16 @@ class MeshRenderer:
     def _fb(self, w: int, h: int):
         if (w, h) not in self._fbs:
             ctx = self.ctx
-            att = [ctx.renderbuffer((w, h), 4), ctx.renderbuffer((w, h), 1, dtype="f4"),
-                   ctx.renderbuffer((w, h), 4)]  # fmt: skip
+            att = [
+                ctx.renderbuffer((w, h), 4),
+                ctx.renderbuffer((w, h), 1, dtype="f4"),
+                ctx.renderbuffer((w, h), 4),
+            ]
             depth = ctx.depth_renderbuffer((w, h))
-            self._fbs[(w, h)] = (ctx.framebuffer(color_attachments=att, depth_attachment=depth),
-                                 att + [depth])  # fmt: skip
+            self._fbs[(w, h)] = (
+                ctx.framebuffer(color_attachments=att, depth_attachment=depth),
+                att + [depth],
+            )
         return self._fbs[(w, h)][0]
 
     def render(self, position, rotation, hfov_deg: float, size: tuple[int, int], ids=True):

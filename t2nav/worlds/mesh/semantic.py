@@ -119,8 +119,10 @@ def color_lookup(objects: dict[int, SemanticObject]):
 
     Introduced in notebook 05.
     """
-    keys = np.array(sorted((r << 16) | (g << 8) | b for r, g, b in
-                           (o.color for o in objects.values())), dtype=np.int64)  # fmt: skip
+    keys = np.array(
+        sorted((r << 16) | (g << 8) | b for r, g, b in (o.color for o in objects.values())),
+        dtype=np.int64,
+    )
     by_key = {(o.color[0] << 16) | (o.color[1] << 8) | o.color[2]: o.id for o in objects.values()}
     vals = np.array([by_key[k] for k in keys], dtype=np.int32)
 

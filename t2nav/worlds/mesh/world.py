@@ -52,11 +52,11 @@ import numpy as np
 
 from t2nav.core.contracts import GoalImage, Observation
 from t2nav.core.frames import quaternion_to_yaw
-from t2nav.worlds.config import WorldConfig
+from t2nav.worlds.config import MAX_CACHED_SCENES, WorldConfig
 from t2nav.worlds.episodes import load_split, scene_basename, split_path
 from t2nav.worlds.geodesic import GeodesicMap
 from t2nav.worlds.mesh.loader import load_semantic, load_visual, semantic_paths
-from t2nav.worlds.mesh.navmap import NavMap
+from t2nav.worlds.mesh.navmap import NAV_CELL_M, STEP_HEIGHT_M, NavMap
 from t2nav.worlds.mesh.render import MeshRenderer
 from t2nav.worlds.planar import PlanarAgent
 
@@ -111,9 +111,16 @@ class MeshWorld(PlanarAgent):
     Introduced in notebook 05.
     """
 
-    def __init__(self, config: WorldConfig | None = None, scenes_dir: str | Path = ".",
-                 dataset: Any = None, episodes_file: Any = None, step_height_m: float = 0.10,
-                 nav_cell_m: float = 0.02, max_cached_scenes: int = 4) -> None:  # fmt: skip
+    def __init__(
+        self,
+        config: WorldConfig | None = None,
+        scenes_dir: str | Path = ".",
+        dataset: Any = None,
+        episodes_file: Any = None,
+        step_height_m: float = STEP_HEIGHT_M,
+        nav_cell_m: float = NAV_CELL_M,
+        max_cached_scenes: int = MAX_CACHED_SCENES,
+    ) -> None:
         self.config = config if config is not None else WorldConfig()
         self.scenes_dir = Path(scenes_dir)
         self._goals = dict(getattr(dataset, "goals", dataset or {}))
@@ -125,8 +132,14 @@ class MeshWorld(PlanarAgent):
         self.episode = self.goal = self._goal_image = None
 
     @classmethod
-    def from_split(cls, root: str | Path, split: str, scenes_dir: str | Path | None = None,
-                   config: WorldConfig | None = None, **kw) -> tuple[MeshWorld, Any]:  # fmt: skip
+    def from_split(
+        cls,
+        root: str | Path,
+        split: str,
+        scenes_dir: str | Path | None = None,
+        config: WorldConfig | None = None,
+        **kw,
+    ) -> tuple[MeshWorld, Any]:
         """``(world, dataset)`` for the split ``{root}/{split}``; every start and view point
         is checked for navigability in its mesh (errors name the episode file and id).
         ``scenes_dir`` defaults to ``root``'s parent (the export layout)."""
@@ -170,8 +183,14 @@ class MeshWorld(PlanarAgent):
         if key not in sc.levels:
             cfg = self.config
             try:
-                nav = NavMap(sc.tris, y, cfg.agent_radius_m, cfg.agent_height_m,
-                             self.step_height_m, self.nav_cell_m)  # fmt: skip
+                nav = NavMap(
+                    sc.tris,
+                    y,
+                    cfg.agent_radius_m,
+                    cfg.agent_height_m,
+                    self.step_height_m,
+                    self.nav_cell_m,
+                )
             except ValueError as exc:
                 raise ValueError(f"{sc.glb}: {exc}") from None
             sc.levels[key] = [nav, None, {}]
@@ -203,14 +222,18 @@ class MeshWorld(PlanarAgent):
         sc = self._load(episode.scene_id)
         p = np.asarray(episode.start_position, dtype=float)
         if not self._level(sc, p[1])[0].navigable(p[[0, 2]]):
-            raise ValueError(f"{where}: field 'start_position' {p.tolist()} is not navigable in "
-                             f"the mesh {sc.glb}")  # fmt: skip
+            raise ValueError(
+                f"{where}: field 'start_position' {p.tolist()} is not navigable in "
+                f"the mesh {sc.glb}"
+            )
         self._scene, self.episode, self.goal = sc, episode, self._goals[episode.goal_key]
         self.place(p, quaternion_to_yaw(episode.start_rotation))
         if not np.isfinite(self.geodesic_distance_to_goal()):
             self._over = True
-            raise ValueError(f"{where}: field 'start_position' {p.tolist()} has no path to any "
-                             f"view point of its goal in the mesh {sc.glb}")  # fmt: skip
+            raise ValueError(
+                f"{where}: field 'start_position' {p.tolist()} has no path to any "
+                f"view point of its goal in the mesh {sc.glb}"
+            )
         ig = self.goal.image_goals[int(episode.goal_image_id)]
         rgb, depth, ids = self.render_view(ig.position, ig.rotation, ig.hfov, ig.image_dimensions)
         self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
@@ -247,8 +270,14 @@ class MeshWorld(PlanarAgent):
         self._scene = None
 
     # --- rendering -------------------------------------------------------------------------
-    def render_view(self, position_xyz, rotation, hfov_deg: float | None = None,
-                    size: tuple[int, int] | None = None, scene_id: str | None = None):  # fmt: skip
+    def render_view(
+        self,
+        position_xyz,
+        rotation,
+        hfov_deg: float | None = None,
+        size: tuple[int, int] | None = None,
+        scene_id: str | None = None,
+    ):
         """Render from a camera pose: ``rotation`` a quaternion [x, y, z, w] or a yaw (rad).
 
         Returns rgb (H, W, 3) uint8, depth (H, W) float32 m (clipped, 0 = no return),
@@ -267,8 +296,13 @@ class MeshWorld(PlanarAgent):
     def _observe(self) -> Observation:
         rgb, depth, ids = self.render_view(self.camera_position(), self._yaw)
         return Observation(
-            rgb=rgb, depth=depth, instance_ids=ids, pose=self.pose(), goal=self._goal_image,
-            collided=bool(self._collided), step=self._steps,
+            rgb=rgb,
+            depth=depth,
+            instance_ids=ids,
+            pose=self.pose(),
+            goal=self._goal_image,
+            collided=bool(self._collided),
+            step=self._steps,
             categories=dict(self._scene.categories),
             info={"episode_id": self.episode.episode_id, "scene_id": self.episode.scene_id},
-        )  # fmt: skip
+        )

@@ -115,8 +115,17 @@ def _upload(image, path: str) -> _GLTexture:
     tid = gl.GLuint(0)
     gl.glGenTextures(1, byref(tid))
     gl.glBindTexture(gl.GL_TEXTURE_2D, tid)
-    gl.glTexImage2D(gl.GL_TEXTURE_2D, 0, gl.GL_RGB, w, h, 0, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE,
-                    img.ctypes.data_as(POINTER(c_ubyte)))  # fmt: skip
+    gl.glTexImage2D(
+        gl.GL_TEXTURE_2D,
+        0,
+        gl.GL_RGB,
+        w,
+        h,
+        0,
+        gl.GL_RGBA,
+        gl.GL_UNSIGNED_BYTE,
+        img.ctypes.data_as(POINTER(c_ubyte)),
+    )
     gl.glHint(gl.GL_GENERATE_MIPMAP_HINT, gl.GL_NICEST)
     gl.glGenerateMipmap(gl.GL_TEXTURE_2D)
     gl.glTexParameteri(gl.GL_TEXTURE_2D, gl.GL_TEXTURE_MAG_FILTER, gl.GL_LINEAR)
@@ -145,8 +154,10 @@ class FrameBuffer:
         gl.glGenFramebuffers(1, byref(self.fbo))
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self.fbo)
         self.rbs = []
-        for fmt, att in ((gl.GL_RGBA8, gl.GL_COLOR_ATTACHMENT0),
-                         (gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT)):  # fmt: skip
+        for fmt, att in (
+            (gl.GL_RGBA8, gl.GL_COLOR_ATTACHMENT0),
+            (gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT),
+        ):
             rb = gl.GLuint(0)
             gl.glGenRenderbuffers(1, byref(rb))
             gl.glBindRenderbuffer(gl.GL_RENDERBUFFER, rb)

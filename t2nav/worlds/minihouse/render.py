@@ -47,19 +47,16 @@ import numpy as np
 from t2nav.core.frames import heading_vector
 from t2nav.worlds.minihouse.gl import GL_LOCK, FrameBuffer, gl_context, grey_texture
 from t2nav.worlds.minihouse.rooms import build_rooms, draw_box
+from t2nav.worlds.scene.lighting import LIGHT_DIRECTION, LUMA_WEIGHTS, OBJECT_GAIN
 
 __all__ = ["FAR_M", "LUMA", "NEAR_M", "OBJECT_GAIN", "SceneRenderer"]
 
 NEAR_M = 0.05
 FAR_M = 50.0
-LIGHT_DIR = (0.35, 1.0, 0.55, 0.0)
+LIGHT_DIR = (*LIGHT_DIRECTION, 0.0)
 LIGHT_AMBIENT = (0.55, 0.55, 0.55, 1.0)
 LIGHT_DIFFUSE = (0.5, 0.5, 0.5, 1.0)
-#: Object colours are scaled by this so that the brightest lighting (ambient 0.2 + 0.55 plus
-#: diffuse 0.5 = 1.25) never clips a channel: clipping would pull colours toward white.
-OBJECT_GAIN = 0.8
-#: ITU-R 601 luma weights (Pillow's ``convert("L")``): grey-scale of material colours.
-LUMA = np.array([0.299, 0.587, 0.114], dtype=np.float32)
+LUMA = np.array(LUMA_WEIGHTS, dtype=np.float32)
 
 
 class SceneRenderer:
@@ -96,8 +93,9 @@ class SceneRenderer:
             return self._mesh_cache[key]
         mesh = ObjMesh.get(mesh_name)
         tint = OBJECT_GAIN * np.asarray(rgb, dtype=np.float32)
-        lumas = [np.asarray(vl.colors[:], dtype=np.float32).reshape(-1, 3) @ LUMA
-                 for vl in mesh.vlists]  # fmt: skip
+        lumas = [
+            np.asarray(vl.colors[:], dtype=np.float32).reshape(-1, 3) @ LUMA for vl in mesh.vlists
+        ]
         top = max(float(lu.max()) for lu in lumas)  # the brightest material becomes 1
         parts, verts = [], []
         for vl, tex, lu in zip(mesh.vlists, mesh.textures, lumas):
@@ -178,8 +176,16 @@ class SceneRenderer:
             gl.glScalef(s, s, s)
 
     # --- render ----------------------------------------------------------------------------
-    def render(self, cam_xyz, yaw_rad: float, vfov_deg: float, width: int, height: int,
-               ids: bool = True, depth: bool = True):  # fmt: skip
+    def render(
+        self,
+        cam_xyz,
+        yaw_rad: float,
+        vfov_deg: float,
+        width: int,
+        height: int,
+        ids: bool = True,
+        depth: bool = True,
+    ):
         """(rgb (H, W, 3) uint8, depth (H, W) float32 m or None, ids (H, W) int32 or None).
 
         The camera sits at ``cam_xyz`` and looks along ``(-sin yaw, 0, -cos yaw)``.
@@ -218,11 +224,19 @@ class SceneRenderer:
         gl.glCallList(self.list_rgb)
         gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
         w, h = fb.width, fb.height
-        gl.glReadPixels(0, 0, w, h, gl.GL_RGB, gl.GL_UNSIGNED_BYTE,
-                        fb.rgb.ctypes.data_as(POINTER(c_ubyte)))  # fmt: skip
+        gl.glReadPixels(
+            0, 0, w, h, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, fb.rgb.ctypes.data_as(POINTER(c_ubyte))
+        )
         if depth:
-            gl.glReadPixels(0, 0, w, h, gl.GL_DEPTH_COMPONENT, gl.GL_FLOAT,
-                            fb.depth.ctypes.data_as(POINTER(c_float)))  # fmt: skip
+            gl.glReadPixels(
+                0,
+                0,
+                w,
+                h,
+                gl.GL_DEPTH_COMPONENT,
+                gl.GL_FLOAT,
+                fb.depth.ctypes.data_as(POINTER(c_float)),
+            )
         out_ids = None
         if ids:
             gl.glDisable(gl.GL_LIGHTING)
@@ -235,8 +249,9 @@ class SceneRenderer:
             gl.glCallList(self.list_ids)
             gl.glDepthMask(gl.GL_TRUE)
             gl.glDepthFunc(gl.GL_LESS)
-            gl.glReadPixels(0, 0, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE,
-                            fb.ids.ctypes.data_as(POINTER(c_ubyte)))  # fmt: skip
+            gl.glReadPixels(
+                0, 0, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, fb.ids.ctypes.data_as(POINTER(c_ubyte))
+            )
             out_ids = fb.ids[::-1].copy().view("<u4")[..., 0].astype(np.int32)
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
         rgb = fb.rgb[::-1].copy()

@@ -50,9 +50,14 @@ def build_rooms(spec) -> list:
                     )
                 Texture.tex_paths[name] = [path]
         outline = np.array(
-            [[r["max_x"], r["max_z"]], [r["max_x"], r["min_z"]],
-             [r["min_x"], r["min_z"]], [r["min_x"], r["max_z"]]], dtype=float,
-        )  # fmt: skip
+            [
+                [r["max_x"], r["max_z"]],
+                [r["max_x"], r["min_z"]],
+                [r["min_x"], r["min_z"]],
+                [r["min_x"], r["max_z"]],
+            ],
+            dtype=float,
+        )
         room = Room(
             outline,
             wall_height=spec.wall_height_m,

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from t2nav.worlds.config import MAX_CACHED_SCENES
 from t2nav.worlds.episodes import scene_basename
 from t2nav.worlds.geodesic import GeodesicMap
 from t2nav.worlds.minihouse.render import SceneRenderer
@@ -52,7 +53,9 @@ class SceneCache:
     Introduced in notebook 05.
     """
 
-    def __init__(self, scenes_dir: str | Path | None = None, max_cached: int = 4) -> None:
+    def __init__(
+        self, scenes_dir: str | Path | None = None, max_cached: int = MAX_CACHED_SCENES
+    ) -> None:
         self.scenes_dir = scenes_dir
         self.max_cached = int(max_cached)
         self._specs: dict[str, SceneSpec] = {}

@@ -57,7 +57,7 @@ import numpy as np
 
 from t2nav.core.contracts import GoalImage, Observation
 from t2nav.core.frames import quaternion_to_yaw, vertical_fov_deg, wrap_angle
-from t2nav.worlds.config import WorldConfig
+from t2nav.worlds.config import MAX_CACHED_SCENES, WorldConfig
 from t2nav.worlds.episodes import episode_origin, episodes_root, find_goal, scene_basename
 from t2nav.worlds.minihouse.render import SceneRenderer
 from t2nav.worlds.minihouse.scenes import SceneCache, SceneState
@@ -101,7 +101,7 @@ class MiniHouseWorld(PlanarAgent):
         scenes_dir: str | Path | None = None,
         dataset: Any = None,
         episodes_root: str | Path | None = None,
-        max_cached_scenes: int = 4,
+        max_cached_scenes: int = MAX_CACHED_SCENES,
         render_ids: bool = True,
     ) -> None:
         self.config = config if config is not None else WorldConfig()
@@ -180,9 +180,13 @@ class MiniHouseWorld(PlanarAgent):
         self._check_start(episode)
         ig = goal.image_goals[int(episode.goal_image_id)]
         h, w = (int(v) for v in ig.image_dimensions)
-        rgb, depth, ids = self.render_view(ig.position, quaternion_to_yaw(ig.rotation),
-                                           hfov_deg=ig.hfov, size=(h, w),
-                                           ids=self.render_ids)  # fmt: skip
+        rgb, depth, ids = self.render_view(
+            ig.position,
+            quaternion_to_yaw(ig.rotation),
+            hfov_deg=ig.hfov,
+            size=(h, w),
+            ids=self.render_ids,
+        )
         self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
         return self._observe()
 
@@ -228,9 +232,15 @@ class MiniHouseWorld(PlanarAgent):
         self._state = None
 
     # --- rendering -------------------------------------------------------------------------
-    def render_view(self, position_xyz, yaw_rad: float, hfov_deg: float | None = None,
-                    size: tuple[int, int] | None = None, scene_id: str | None = None,
-                    ids: bool = True):  # fmt: skip
+    def render_view(
+        self,
+        position_xyz,
+        yaw_rad: float,
+        hfov_deg: float | None = None,
+        size: tuple[int, int] | None = None,
+        scene_id: str | None = None,
+        ids: bool = True,
+    ):
         """Render from a *camera* pose (for goal images and view checks).
 
         Parameters
@@ -260,15 +270,17 @@ class MiniHouseWorld(PlanarAgent):
         depth = np.where(valid, np.clip(depth, cfg.depth_min_m, cfg.depth_max_m), 0.0)
         return rgb, depth.astype(np.float32), ids
 
-    def render_agent_view(self, position_xyz, yaw_rad: float, scene_id: str | None = None,
-                          ids: bool = True):  # fmt: skip
+    def render_agent_view(
+        self, position_xyz, yaw_rad: float, scene_id: str | None = None, ids: bool = True
+    ):
         """Render what an agent standing at ``position_xyz`` (floor) with ``yaw_rad`` sees."""
         p = np.asarray(position_xyz, dtype=float) + np.array([0.0, self.config.camera_height_m, 0])
         return self.render_view(p, yaw_rad, scene_id=scene_id, ids=ids)
 
     def _observe(self) -> Observation:
-        rgb, depth, ids = self.render_agent_view(self.agent_position(), self._yaw,
-                                                 ids=self.render_ids)  # fmt: skip
+        rgb, depth, ids = self.render_agent_view(
+            self.agent_position(), self._yaw, ids=self.render_ids
+        )
         return Observation(
             rgb=rgb,
             depth=depth,

@@ -111,13 +111,31 @@ PALETTE: dict[str, tuple[float, float, float]] = {
 BALL_COLORS = ("blue", "green", "grey", "purple", "red", "yellow")
 
 WALL_TEXTURES = (
-    "drywall_1", "stucco_1", "brick_wall_1", "concrete_1", "concrete_3", "cinder_blocks_1",
-    "marble_2", "wood_2", "white_1", "concrete_tiles_1", "cardboard_1", "concrete_4",
-)  # fmt: skip
+    "drywall_1",
+    "stucco_1",
+    "brick_wall_1",
+    "concrete_1",
+    "concrete_3",
+    "cinder_blocks_1",
+    "marble_2",
+    "wood_2",
+    "white_1",
+    "concrete_tiles_1",
+    "cardboard_1",
+    "concrete_4",
+)
 FLOOR_TEXTURES = (
-    "floor_tiles_bw_1", "floor_tiles_white", "wood_planks_1", "wood_1", "marble_1",
-    "concrete_2", "asphalt_1", "cardboard_3", "metal_grill_1", "cardboard_4",
-)  # fmt: skip
+    "floor_tiles_bw_1",
+    "floor_tiles_white",
+    "wood_planks_1",
+    "wood_1",
+    "marble_1",
+    "concrete_2",
+    "asphalt_1",
+    "cardboard_3",
+    "metal_grill_1",
+    "cardboard_4",
+)
 CEIL_TEXTURES = ("ceiling_tiles_1", "ceiling_tile_noborder_1", "white_1", "concrete_tiles_1")
 ROOM_NAMES = ("living room", "kitchen", "bedroom", "office", "dining room", "study", "hall", "bath")
 

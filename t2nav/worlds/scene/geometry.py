@@ -73,8 +73,9 @@ class SceneGeometry:
         self.a = segs[:, 0]
         self.ab = segs[:, 1] - segs[:, 0]
         self.ab2 = np.maximum((self.ab**2).sum(-1), 1e-12)
-        self.rooms = np.array([[r["min_x"], r["max_x"], r["min_z"], r["max_z"]]
-                               for r in spec.rooms], dtype=float)  # fmt: skip
+        self.rooms = np.array(
+            [[r["min_x"], r["max_x"], r["min_z"], r["max_z"]] for r in spec.rooms], dtype=float
+        )
         objs = [o for o in spec.objects if o.get("support") is None]
         self.op = np.array([[o["position"][0], o["position"][2]] for o in objs]).reshape(-1, 2)
         self.cs = np.array([[math.cos(o["yaw_rad"]), math.sin(o["yaw_rad"])] for o in objs])
@@ -96,9 +97,11 @@ class SceneGeometry:
             d = np.minimum(d, np.hypot(ex, ez).min(axis=1))
         r = self.rooms
         inside = (
-            (xz[:, None, 0] >= r[None, :, 0]) & (xz[:, None, 0] <= r[None, :, 1])
-            & (xz[:, None, 1] >= r[None, :, 2]) & (xz[:, None, 1] <= r[None, :, 3])
-        ).any(axis=1)  # fmt: skip
+            (xz[:, None, 0] >= r[None, :, 0])
+            & (xz[:, None, 0] <= r[None, :, 1])
+            & (xz[:, None, 1] >= r[None, :, 2])
+            & (xz[:, None, 1] <= r[None, :, 3])
+        ).any(axis=1)
         return np.where(inside, d, 0.0)
 
 
@@ -111,14 +114,19 @@ def wall_segments(rooms: list[dict], doors: list[dict]) -> np.ndarray:
     for r in rooms:
         x0, x1, z0, z1 = r["min_x"], r["max_x"], r["min_z"], r["max_z"]
         # (axis along which the wall runs, fixed coordinate, lo, hi)
-        for axis, at, lo, hi in (("z", x0, z0, z1), ("z", x1, z0, z1), ("x", z0, x0, x1),
-                                 ("x", z1, x0, x1)):  # fmt: skip
+        for axis, at, lo, hi in (
+            ("z", x0, z0, z1),
+            ("z", x1, z0, z1),
+            ("x", z0, x0, x1),
+            ("x", z1, x0, x1),
+        ):
             cuts = sorted(
                 (d["min"], d["max"])
                 for d in doors
-                if d["axis"] == axis and abs(d["at"] - at) < 1e-6 and r["id"] in
-                (d["room_a"], d["room_b"])
-            )  # fmt: skip
+                if d["axis"] == axis
+                and abs(d["at"] - at) < 1e-6
+                and r["id"] in (d["room_a"], d["room_b"])
+            )
             pieces, cur = [], lo
             for a, b in cuts:
                 if a > cur:

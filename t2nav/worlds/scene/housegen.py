@@ -65,8 +65,11 @@ def _floorplan(rng: np.random.Generator, n: int) -> list[list[float]]:
                     continue
                 cut = _snap(lo + rng.uniform(0.38, 0.62) * (hi - lo))
                 cut = min(max(cut, _snap(lo + MIN_ROOM_M)), _snap(hi - MIN_ROOM_M))
-                a, b = ([x0, cut, z0, z1], [cut, x1, z0, z1]) if along_x else (
-                    [x0, x1, z0, cut], [x0, x1, cut, z1])  # fmt: skip
+                a, b = (
+                    ([x0, cut, z0, z1], [cut, x1, z0, z1])
+                    if along_x
+                    else ([x0, x1, z0, cut], [x0, x1, cut, z1])
+                )
                 rects[i] = a
                 rects.append(b)
                 break
@@ -135,12 +138,19 @@ def build_scene(seed: int, n_rooms: int | None, scene_id: str) -> dict:
     by_area = sorted(range(n), key=lambda i: (-_area(rects[i]), i))
     rooms = []
     for i, (x0, x1, z0, z1) in enumerate(rects):
-        rooms.append(dict(
-            id=i, name=ROOM_NAMES[by_area.index(i) % len(ROOM_NAMES)],
-            min_x=round_mm(x0), max_x=round_mm(x1), min_z=round_mm(z0), max_z=round_mm(z1),
-            wall_tex=WALL_TEXTURES[int(walls[i])], floor_tex=FLOOR_TEXTURES[int(floors[i])],
-            ceil_tex=CEIL_TEXTURES[int(rng.integers(len(CEIL_TEXTURES)))],
-        ))  # fmt: skip
+        rooms.append(
+            dict(
+                id=i,
+                name=ROOM_NAMES[by_area.index(i) % len(ROOM_NAMES)],
+                min_x=round_mm(x0),
+                max_x=round_mm(x1),
+                min_z=round_mm(z0),
+                max_z=round_mm(z1),
+                wall_tex=WALL_TEXTURES[int(walls[i])],
+                floor_tex=FLOOR_TEXTURES[int(floors[i])],
+                ceil_tex=CEIL_TEXTURES[int(rng.integers(len(CEIL_TEXTURES)))],
+            )
+        )
     spec = SceneSpec(scene_id=scene_id, seed=seed, rooms=rooms, doors=_doors(rng, rects))
     placer = Placer(spec)
     twins: dict[int, dict] = {}
@@ -155,8 +165,13 @@ def build_scene(seed: int, n_rooms: int | None, scene_id: str) -> dict:
             o["room"] = room["id"]
             if info["place"] == "small" and rng.random() < 0.4 and on_desk(rng, spec, o, room):
                 break
-            propose(rng, o, room, against_wall=wall or (info["place"] == "furniture" and
-                     rng.random() < 0.6), back_to_wall=wall)  # fmt: skip
+            propose(
+                rng,
+                o,
+                room,
+                against_wall=wall or (info["place"] == "furniture" and rng.random() < 0.6),
+                back_to_wall=wall,
+            )
             gap = GAP_SMALL_M if info["place"] == "small" else GAP_M
             if placer.try_floor(o, room, gap):
                 break
@@ -186,9 +201,15 @@ def build_scene(seed: int, n_rooms: int | None, scene_id: str) -> dict:
         d["support"] = None if sup is None else ids[id(sup)]
         out.append(d)
     return dict(
-        scene_id=scene_id, seed=seed, version=SCENE_VERSION, wall_height_m=WALL_HEIGHT_M,
-        door_height_m=DOOR_HEIGHT_M, rooms=rooms, doors=spec.doors, objects=out,
-    )  # fmt: skip
+        scene_id=scene_id,
+        seed=seed,
+        version=SCENE_VERSION,
+        wall_height_m=WALL_HEIGHT_M,
+        door_height_m=DOOR_HEIGHT_M,
+        rooms=rooms,
+        doors=spec.doors,
+        objects=out,
+    )
 
 
 def generate_scene(seed: int, n_rooms: int | None = None, scene_id: str | None = None) -> SceneSpec:

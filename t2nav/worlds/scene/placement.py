@@ -15,6 +15,7 @@ import math
 import numpy as np
 from scipy import ndimage
 
+from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.scene.catalog import (
     BALL_COLORS,
     CATEGORIES,
@@ -28,13 +29,20 @@ from t2nav.worlds.scene.catalog import (
 from t2nav.worlds.scene.geometry import object_to_world
 from t2nav.worlds.scene.spec import SceneSpec
 
-__all__ = ["AGENT_R", "GAP_M", "GAP_SMALL_M", "TWIN_GROUPS", "Placer", "make_object",
-           "object_requests", "on_desk", "propose"]  # fmt: skip
+__all__ = [
+    "GAP_M",
+    "GAP_SMALL_M",
+    "TWIN_GROUPS",
+    "Placer",
+    "make_object",
+    "object_requests",
+    "on_desk",
+    "propose",
+]
 
 DOOR_ZONE_M = 0.8
 GAP_M = 0.3
 GAP_SMALL_M = 0.2
-AGENT_R = 0.10
 GRID_M = 0.1
 #: Twin groups per house (two same-category, same-mesh, same-colour goal-category objects).
 TWIN_GROUPS = 2
@@ -139,7 +147,7 @@ class Placer:
         zs = z0 + (np.arange(int(math.ceil((z1 - z0) / GRID_M))) + 0.5) * GRID_M
         self.cells = np.stack(np.meshgrid(xs, zs), axis=-1)
         self.origin = np.array([x0, z0])
-        self.free = spec.clearance(self.cells) >= AGENT_R
+        self.free = spec.clearance(self.cells) >= WorldConfig.agent_radius_m
         self.zones, self.anchors = [], []
         for d in spec.doors:
             mid = 0.5 * (d["min"] + d["max"])
@@ -161,7 +169,7 @@ class Placer:
                         footprint=[-DOOR_ZONE_M, DOOR_ZONE_M, lo - mid, hi - mid],
                     )
                 )
-                self.anchors += [(d["at"] - 0.45, mid), (d["at"] + 0.45, mid)]  # fmt: skip
+                self.anchors += [(d["at"] - 0.45, mid), (d["at"] + 0.45, mid)]
         self.anchor_idx = [self._cell(a) for a in self.anchors]
 
     def _cell(self, xz) -> tuple[int, int]:
@@ -177,9 +185,11 @@ class Placer:
         pts = _footprint_points(o)
         m = 0.03
         if not (
-            (pts[:, 0] > room["min_x"] + m).all() and (pts[:, 0] < room["max_x"] - m).all()
-            and (pts[:, 1] > room["min_z"] + m).all() and (pts[:, 1] < room["max_z"] - m).all()
-        ):  # fmt: skip
+            (pts[:, 0] > room["min_x"] + m).all()
+            and (pts[:, 0] < room["max_x"] - m).all()
+            and (pts[:, 1] > room["min_z"] + m).all()
+            and (pts[:, 1] < room["max_z"] - m).all()
+        ):
             return False
         for z in self.zones:
             if (self.spec.object_distance(pts, z) <= 0.0).any():
@@ -187,7 +197,7 @@ class Placer:
         for p in self.spec.objects:
             if p["support"] is None and (self.spec.object_distance(pts, p) < gap).any():
                 return False
-        free = self.free & (self.spec.object_distance(self.cells, o) >= AGENT_R)
+        free = self.free & (self.spec.object_distance(self.cells, o) >= WorldConfig.agent_radius_m)
         if not self.connected(free):
             return False
         self.free = free
@@ -232,13 +242,20 @@ def on_desk(rng, spec: SceneSpec, o: dict, room: dict) -> bool:
     Introduced in notebook 05.
     """
     used = {id(p["support"]) for p in spec.objects if p["support"] is not None}
-    desks = [p for p in spec.objects if p["category"] == "table" and p["room"] == room["id"]
-             and id(p) not in used]  # fmt: skip
+    desks = [
+        p
+        for p in spec.objects
+        if p["category"] == "table" and p["room"] == room["id"] and id(p) not in used
+    ]
     if not desks:
         return False
     d = desks[int(rng.integers(len(desks)))]
-    half = max(abs(o["footprint"][0]), abs(o["footprint"][1]), abs(o["footprint"][2]),
-               abs(o["footprint"][3]))  # fmt: skip
+    half = max(
+        abs(o["footprint"][0]),
+        abs(o["footprint"][1]),
+        abs(o["footprint"][2]),
+        abs(o["footprint"][3]),
+    )
     _, _, dz0, dz1 = d["footprint"]
     dx0, dx1 = DESK_OPEN_X[0] * d["scale"], DESK_OPEN_X[1] * d["scale"]
     if dx1 - dx0 < 2 * half + 0.04 or dz1 - dz0 < 2 * half + 0.04:

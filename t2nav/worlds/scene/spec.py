@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.scene.catalog import DOOR_HEIGHT_M, SCENE_VERSION, WALL_HEIGHT_M
 from t2nav.worlds.scene.geometry import SceneGeometry, object_distance, wall_segments
 from t2nav.worlds.scene.validate import validate_spec
@@ -171,7 +172,9 @@ class SceneSpec:
         return bool(self.geometry().clearance(np.asarray(xz, dtype=float)[None])[0] < radius_m)
 
     def free_space(
-        self, cell_m: float = 0.05, agent_radius_m: float = 0.10
+        self,
+        cell_m: float = WorldConfig.geodesic_cell_m,
+        agent_radius_m: float = WorldConfig.agent_radius_m,
     ) -> tuple[np.ndarray, np.ndarray, float]:
         """Navigable cells: centres whose agent disk touches no wall or object.
 
@@ -197,7 +200,7 @@ class SceneSpec:
         free, origin, cell = self._cache[key]
         return free.copy(), origin.copy(), cell
 
-    def navigable(self, xyz, agent_radius_m: float = 0.10) -> bool:
+    def navigable(self, xyz, agent_radius_m: float = WorldConfig.agent_radius_m) -> bool:
         """True if the agent (radius ``agent_radius_m``) can stand at ``xyz`` (3,) m."""
         p = np.asarray(xyz, dtype=float)
         return not self.collides((p[0], p[2]), agent_radius_m)

@@ -57,8 +57,10 @@ def _rooms(source: str, rooms: list) -> set:
         for k in ("min_x", "max_x", "min_z", "max_z"):
             _numbers(where, r, k)
         if not (r["max_x"] > r["min_x"] and r["max_z"] > r["min_z"]):
-            raise ValueError(f"{where}: empty extent x [{r['min_x']}, {r['max_x']}], "
-                             f"z [{r['min_z']}, {r['max_z']}]")  # fmt: skip
+            raise ValueError(
+                f"{where}: empty extent x [{r['min_x']}, {r['max_x']}], "
+                f"z [{r['min_z']}, {r['max_z']}]"
+            )
         if r["id"] in ids:
             raise ValueError(f"{where}: field 'id' {r['id']!r} repeats an earlier room")
         ids.add(r["id"])
@@ -90,8 +92,9 @@ def _objects(source: str, objects: list, room_ids: set) -> None:
             raise ValueError(f"{where}: field 'id' must be a unique int >= 1, got {oid!r}")
         ids.add(oid)
         if not isinstance(o["category"], str) or not o["category"].strip():
-            raise ValueError(f"{where}: field 'category' must be a non-empty string, "
-                             f"got {o['category']!r}")  # fmt: skip
+            raise ValueError(
+                f"{where}: field 'category' must be a non-empty string, got {o['category']!r}"
+            )
         if o["kind"] not in ("mesh", "box"):
             raise ValueError(f"{where}: field 'kind' must be 'mesh' or 'box', got {o['kind']!r}")
         if o["kind"] == "mesh" and not (isinstance(o.get("mesh"), str) and o["mesh"]):

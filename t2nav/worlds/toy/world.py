@@ -107,8 +107,9 @@ class ToyWorld:
     # ---------------------------------------------------------------- rendering
     def render(self, x: float, y: float, yaw: float, width=None, height=None, hfov=None):
         """(rgb (H, W, 3) uint8, depth (H, W) float32 m, ids (H, W) int32) from a plan pose."""
-        return raycast(self.walls, self.objects, self.cell_m, self.config, x, y, yaw,
-                       width, height, hfov)  # fmt: skip
+        return raycast(
+            self.walls, self.objects, self.cell_m, self.config, x, y, yaw, width, height, hfov
+        )
 
     # ---------------------------------------------------------------- World API
     def _blocked(self, x: float, y: float) -> bool:
