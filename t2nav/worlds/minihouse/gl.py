@@ -115,16 +115,9 @@ def _upload(image, path: str) -> _GLTexture:
     tid = gl.GLuint(0)
     gl.glGenTextures(1, byref(tid))
     gl.glBindTexture(gl.GL_TEXTURE_2D, tid)
+    pixels = img.ctypes.data_as(POINTER(c_ubyte))
     gl.glTexImage2D(
-        gl.GL_TEXTURE_2D,
-        0,
-        gl.GL_RGB,
-        w,
-        h,
-        0,
-        gl.GL_RGBA,
-        gl.GL_UNSIGNED_BYTE,
-        img.ctypes.data_as(POINTER(c_ubyte)),
+        gl.GL_TEXTURE_2D, 0, gl.GL_RGB, w, h, 0, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, pixels
     )
     gl.glHint(gl.GL_GENERATE_MIPMAP_HINT, gl.GL_NICEST)
     gl.glGenerateMipmap(gl.GL_TEXTURE_2D)

@@ -224,19 +224,11 @@ class SceneRenderer:
         gl.glCallList(self.list_rgb)
         gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
         w, h = fb.width, fb.height
-        gl.glReadPixels(
-            0, 0, w, h, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, fb.rgb.ctypes.data_as(POINTER(c_ubyte))
-        )
+        rgb_ptr = fb.rgb.ctypes.data_as(POINTER(c_ubyte))
+        gl.glReadPixels(0, 0, w, h, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, rgb_ptr)
         if depth:
-            gl.glReadPixels(
-                0,
-                0,
-                w,
-                h,
-                gl.GL_DEPTH_COMPONENT,
-                gl.GL_FLOAT,
-                fb.depth.ctypes.data_as(POINTER(c_float)),
-            )
+            depth_ptr = fb.depth.ctypes.data_as(POINTER(c_float))
+            gl.glReadPixels(0, 0, w, h, gl.GL_DEPTH_COMPONENT, gl.GL_FLOAT, depth_ptr)
         out_ids = None
         if ids:
             gl.glDisable(gl.GL_LIGHTING)
@@ -249,9 +241,8 @@ class SceneRenderer:
             gl.glCallList(self.list_ids)
             gl.glDepthMask(gl.GL_TRUE)
             gl.glDepthFunc(gl.GL_LESS)
-            gl.glReadPixels(
-                0, 0, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, fb.ids.ctypes.data_as(POINTER(c_ubyte))
-            )
+            ids_ptr = fb.ids.ctypes.data_as(POINTER(c_ubyte))
+            gl.glReadPixels(0, 0, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, ids_ptr)
             out_ids = fb.ids[::-1].copy().view("<u4")[..., 0].astype(np.int32)
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
         rgb = fb.rgb[::-1].copy()

@@ -250,12 +250,7 @@ def on_desk(rng, spec: SceneSpec, o: dict, room: dict) -> bool:
     if not desks:
         return False
     d = desks[int(rng.integers(len(desks)))]
-    half = max(
-        abs(o["footprint"][0]),
-        abs(o["footprint"][1]),
-        abs(o["footprint"][2]),
-        abs(o["footprint"][3]),
-    )
+    half = max(abs(v) for v in o["footprint"])
     _, _, dz0, dz1 = d["footprint"]
     dx0, dx1 = DESK_OPEN_X[0] * d["scale"], DESK_OPEN_X[1] * d["scale"]
     if dx1 - dx0 < 2 * half + 0.04 or dz1 - dz0 < 2 * half + 0.04:
