@@ -45,11 +45,12 @@ def find_centres(heat: torch.Tensor, threshold: float, top_k: int) -> tuple:
     scores = heat.reshape(-1)[flat]
     order = torch.argsort(-scores, stable=True)
     kept: list[int] = []
+    kept_cells: list[tuple[int, int]] = []
     for i in order.tolist():  # plateaus (equal neighbours) give one centre, not several
         r, c = divmod(int(flat[i]), w4)
-        if all(max(abs(r - rr), abs(c - cc)) > 2 for rr, cc in (divmod(int(flat[j]), w4)
-                                                                 for j in kept)):  # fmt: skip
+        if all(max(abs(r - rr), abs(c - cc)) > 2 for rr, cc in kept_cells):
             kept.append(i)
+            kept_cells.append((r, c))
         if len(kept) == top_k:
             break
     keep = torch.tensor(kept, dtype=torch.long)
@@ -57,8 +58,13 @@ def find_centres(heat: torch.Tensor, threshold: float, top_k: int) -> tuple:
     return scores, flat // w4, flat % w4
 
 
-def decode(out: dict, size: tuple[int, int], categories, cfg: ModelConfig | None = None,
-           index: int = 0) -> list[Detection]:  # fmt: skip
+def decode(
+    out: dict,
+    size: tuple[int, int],
+    categories,
+    cfg: ModelConfig | None = None,
+    index: int = 0,
+) -> list[Detection]:
     """Detections of frame ``index`` of a batch of network outputs.
 
     Parameters

@@ -7,14 +7,19 @@ come from another camera); frames are padded to multiples of 32.
 
 Speed (CPU time per 160 x 120 frame on one thread, measured with ``bench/perception_bench.py``
 and ``time.process_time``, which a loaded machine does not inflate): the eager network about
-19 ms, its traced and frozen TorchScript copy about 12-13 ms, the grouping (:mod:`.decode`)
-about 2 ms. Every input shape gets its TorchScript copy on its first frame (tracing without
-the trace check, about 0.5 s CPU once per shape and process), so a frame's detections do not
-depend on which frames the process saw before (eager and traced outputs differ by about
-1e-5); benchmark v2 has 4 padded shapes (the agent's 160 x 128, the goal images' 128, 160
-and 192 px squares). One thread is the default: on this
-2-core machine shared with other jobs, 2 threads were 3-4x slower than 1 (spin-waiting).
-``threads`` is set around each call and restored afterwards, as the encoders do.
+19 ms, its traced and frozen TorchScript copy about 12-13 ms, the ONNX Runtime graph
+(``backend="onnxruntime"``, :mod:`t2nav.perception.backends`) about a third of that, the
+grouping (:mod:`.decode`, torch in both backends) about 2 ms.
+
+With ``backend="torch"`` every input shape gets its TorchScript copy on its first frame
+(tracing without the trace check, about 0.5 s CPU once per shape and process), so a frame's
+detections do not depend on which frames the process saw before (eager and traced outputs
+differ by about 1e-5); benchmark v2 has 4 padded shapes (the agent's 160 x 128, the goal
+images' 128, 160 and 192 px squares). With ``"onnxruntime"`` one graph with dynamic batch,
+height and width serves every shape; it is exported on first use into the graph cache, keyed
+by the weights file's sha256. One thread is the default: on this 2-core machine shared with
+other jobs, 2 threads were 3-4x slower than 1 (spin-waiting). torch's ``threads`` is set
+around each call and restored afterwards, as the encoders do.
 
 Introduced in notebook 04.
 """
@@ -29,16 +34,20 @@ import numpy as np
 import torch
 
 from t2nav.core.paths import DATA_DIR
+from t2nav.perception.backends import resolve_backend, session
 from t2nav.perception.detectors import LEARNED_WEIGHTS, Detection
 from t2nav.perception.learned.decode import decode
 from t2nav.perception.learned.model import load_model, preprocess
+from t2nav.perception.onnx_export import onnx_graph
 
-__all__ = ["DEFAULT_WEIGHTS", "MAX_SCRIPTED_SHAPES", "LearnedDetector"]
+__all__ = ["DEFAULT_WEIGHTS", "MAX_SCRIPTED_SHAPES", "OUTPUTS", "LearnedDetector"]
 
 #: Where the shipped weights live (written by ``t2nav perception train --preset full``).
 DEFAULT_WEIGHTS = Path(DATA_DIR) / LEARNED_WEIGHTS
 #: At most this many (weights, input shape) pairs per process get a TorchScript copy.
 MAX_SCRIPTED_SHAPES = 8
+#: The network's outputs, in the order of the ONNX graph's outputs.
+OUTPUTS = ("sem", "centre", "offset")
 #: The TorchScript copies, shared by the detectors of a process (tracing costs about 0.5 s
 #: CPU): (weights file, size, mtime, input shape) -> frozen module.
 _SCRIPTED: dict[tuple, torch.jit.ScriptModule] = {}
@@ -54,7 +63,10 @@ class LearnedDetector:
     score_threshold, centre_threshold : float or None, override the checkpoint's values
     script : bool, run a traced, frozen TorchScript copy of the network for every input shape
         (up to :data:`MAX_SCRIPTED_SHAPES` per process; the copy is shared by every detector
-        of the same weights file in the process); False: always the eager module
+        of the same weights file in the process); False: always the eager module (torch
+        backend only)
+    backend : ``"torch"``, ``"onnxruntime"`` or ``"auto"``
+        (:func:`~t2nav.perception.backends.resolve_backend`)
 
     Attributes
     ----------
@@ -65,8 +77,16 @@ class LearnedDetector:
     Introduced in notebook 04.
     """
 
-    def __init__(self, weights=None, threads: int = 1, score_threshold=None,
-                 centre_threshold=None, script: bool = True) -> None:  # fmt: skip
+    def __init__(
+        self,
+        weights=None,
+        threads: int = 1,
+        score_threshold=None,
+        centre_threshold=None,
+        script: bool = True,
+        backend: str = "torch",
+    ) -> None:
+        self.backend = resolve_backend(backend)
         path = Path(weights) if weights is not None else DEFAULT_WEIGHTS
         if not path.is_file():
             raise ValueError(
@@ -87,6 +107,18 @@ class LearnedDetector:
         self.script = bool(script)
         st = path.stat()
         self._file_key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
+        self._session = None
+        if self.backend == "onnxruntime":
+            graph = onnx_graph(
+                "detector",
+                path,
+                {"input": "preprocess(rgb): (B, 3, 32 m, 32 n)", "outputs": list(OUTPUTS)},
+                lambda: self.model,
+                (1, 3, 128, 160),
+                OUTPUTS,
+                {k: {0: "batch", 2: "height", 3: "width"} for k in ("x",) + OUTPUTS},
+            )
+            self._session = session(graph, self.threads)
 
     def set_categories(self, categories) -> None:
         """Accepted for the oracle's interface and ignored: the vocabulary is the network's."""
@@ -111,6 +143,20 @@ class LearnedDetector:
         _SCRIPTED[key] = net
         return net
 
+    def raw_outputs(self, rgb: np.ndarray) -> dict:
+        """The network's stride-4 maps for (B, H, W, 3) uint8 frames (see
+        :meth:`~t2nav.perception.learned.model.LiteSegNet.forward`), as torch tensors; call
+        under ``torch.inference_mode`` with the threads set (as :meth:`detect_batch` does)."""
+        x = preprocess(rgb)
+        if self._session is None:
+            return self._network(tuple(x.shape))(x)
+        maps = self._session.run(list(OUTPUTS), {"x": x.numpy()})
+        return {k: torch.from_numpy(v) for k, v in zip(OUTPUTS, maps)}
+
+    def decode_outputs(self, out: dict, size: tuple, n: int) -> list[list[Detection]]:
+        """Detections of the ``n`` frames of size (H, W) in :meth:`raw_outputs`' maps."""
+        return [decode(out, size, self.categories, self.model_config, i) for i in range(n)]
+
     def detect_batch(self, frames: list[np.ndarray]) -> list[list[Detection]]:
         """Detections of several same-size (H, W, 3) uint8 frames in one forward pass."""
         if not frames:
@@ -122,11 +168,8 @@ class LearnedDetector:
         torch.set_num_threads(self.threads)
         try:
             with torch.inference_mode():
-                x = preprocess(rgb)
-                out = self._network(tuple(x.shape))(x)
-                size = rgb.shape[1:3]
-                return [decode(out, size, self.categories, self.model_config, i)
-                        for i in range(len(rgb))]  # fmt: skip
+                out = self.raw_outputs(rgb)
+                return self.decode_outputs(out, rgb.shape[1:3], len(rgb))
         finally:
             torch.set_num_threads(prev)
 

@@ -76,8 +76,10 @@ def _cbr(cin: int, cout: int, k: int = 3) -> nn.Sequential:
     if k == 1:
         conv = [nn.Conv2d(cin, cout, 1, bias=False)]
     else:
-        conv = [nn.Conv2d(cin, cin, k, padding=k // 2, groups=cin, bias=False),
-                nn.Conv2d(cin, cout, 1, bias=False)]  # fmt: skip
+        conv = [
+            nn.Conv2d(cin, cin, k, padding=k // 2, groups=cin, bias=False),
+            nn.Conv2d(cin, cout, 1, bias=False),
+        ]
     return nn.Sequential(*conv, nn.BatchNorm2d(cout), nn.ReLU(True))
 
 
@@ -170,8 +172,14 @@ def export_state(model: LiteSegNet, categories, config: dict, info: dict | None 
     Introduced in notebook 04.
     """
     sd = {k: v.half() if v.is_floating_point() else v for k, v in model.state_dict().items()}
-    return {"format": EXPORT_FORMAT, "version": 1, "categories": list(categories),
-            "config": config, "info": dict(info or {}), "state_dict": sd}  # fmt: skip
+    return {
+        "format": EXPORT_FORMAT,
+        "version": 1,
+        "categories": list(categories),
+        "config": config,
+        "info": dict(info or {}),
+        "state_dict": sd,
+    }
 
 
 def load_model(path) -> tuple[LiteSegNet, tuple[str, ...], dict]:
@@ -193,8 +201,8 @@ def load_model(path) -> tuple[LiteSegNet, tuple[str, ...], dict]:
     cats = tuple(ck["categories"])
     model = LiteSegNet(len(cats), cfg.model, pretrained=False)
     try:
-        model.load_state_dict({k: v.float() if v.is_floating_point() else v
-                               for k, v in ck["state_dict"].items()})  # fmt: skip
+        state = {k: v.float() if v.is_floating_point() else v for k, v in ck["state_dict"].items()}
+        model.load_state_dict(state)
     except (KeyError, RuntimeError) as exc:
         raise ValueError(f"{path}: weights do not fit the network ({exc})") from exc
     return model.eval(), cats, ck
