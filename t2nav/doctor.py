@@ -2,7 +2,9 @@
 
 Every line is one component: ``ok`` or ``MISSING``, its version, and for anything missing
 the command that installs it. The command exits 0 when the embedded path (core packages,
-torch + an image encoder, MiniWorld rendering headless) works, and 1 otherwise. The two HM3D
+torch + an image encoder, MiniWorld rendering headless) works, and 1 otherwise. It also says
+which inference backend ``"auto"`` picks for the networks (ONNX Runtime when it imports, else
+torch; :mod:`t2nav.perception.backends`) and whether the ONNX graph cache holds graphs. The two HM3D
 routes are reported but never required: habitat-sim (conda only) and MeshWorld (pip:
 trimesh + moderngl, rendering through EGL on the CPU), each with the HM3D data.
 """
@@ -20,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from t2nav.core.paths import REPO_ROOT
+from t2nav.perception.backends import cache_dir, cached_graphs, onnxruntime_version, resolve_backend
 
 SETUP = "./setup.sh (from the repository root)"
 CONDA = (
@@ -27,6 +30,7 @@ CONDA = (
     "withbullet headless -c conda-forge -c aihabitat`; no Linux wheel on PyPI)"
 )
 MESH = "pip install 't2nav[mesh]' (trimesh, moderngl); needs Debian libegl1 libegl-mesa0"
+ORT = f"{SETUP} (PyPI onnxruntime; without it the networks run on torch, about 3x slower)"
 
 
 @dataclass
@@ -79,16 +83,24 @@ def check_miniworld(timeout_s: float = 60.0) -> Check:
     version = _dist_version("miniworld")
     if not version:
         return Check("MiniWorld headless", False, "not installed", hint, True)
-    return _render_probe("MiniWorld headless", _MINIWORLD_PROBE, version, hint, True, timeout_s,
-                         "rendered RGB + depth")  # fmt: skip
+    what = "rendered RGB + depth"
+    return _render_probe(
+        "MiniWorld headless", _MINIWORLD_PROBE, version, hint, True, timeout_s, what
+    )
 
 
-def _render_probe(name: str, code: str, version: str, hint: str, required: bool,
-                  timeout_s: float, what: str) -> Check:  # fmt: skip
+def _render_probe(
+    name: str, code: str, version: str, hint: str, required: bool, timeout_s: float, what: str
+) -> Check:
     """Run ``code`` in a fresh interpreter (GL contexts want one); it prints "rendered"."""
     try:
-        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                              timeout=timeout_s, cwd=str(REPO_ROOT))  # fmt: skip
+        proc = subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            timeout=timeout_s,
+            cwd=str(REPO_ROOT),
+        )
     except subprocess.TimeoutExpired:
         return Check(name, False, f"{version}, render timed out", hint, required)
     if proc.returncode != 0 or "rendered" not in proc.stdout:
@@ -119,11 +131,11 @@ def check_meshworld(timeout_s: float = 60.0) -> Check:
     """
     missing = [m for m in ("trimesh", "moderngl") if importlib.util.find_spec(m) is None]
     if missing:
-        return Check("MeshWorld EGL render", False, f"{', '.join(missing)} not installed", MESH,
-                     False)  # fmt: skip
+        lacking = f"{', '.join(missing)} not installed"
+        return Check("MeshWorld EGL render", False, lacking, MESH, False)
     version = f"trimesh {_dist_version('trimesh')}, moderngl {_dist_version('moderngl')}"
-    return _render_probe("MeshWorld EGL render", _MESH_PROBE, version, MESH, False, timeout_s,
-                         "EGL: RGB, depth, ids")  # fmt: skip
+    what = "EGL: RGB, depth, ids"
+    return _render_probe("MeshWorld EGL render", _MESH_PROBE, version, MESH, False, timeout_s, what)
 
 
 def check_efficientnet() -> Check:
@@ -142,6 +154,24 @@ def check_efficientnet() -> Check:
         return Check("EfficientNet-Lite0 weights", False, f"file missing: {path}", hint, True)
     size_mb = path.stat().st_size / 1e6
     return Check("EfficientNet-Lite0 weights", True, f"{path.name} ({size_mb:.1f} MB)", "", True)
+
+
+def check_inference_backend() -> Check:
+    """Which backend ``"auto"`` runs the detector and the crop encoder on, and the graph cache.
+
+    Always ok (torch is the fallback); the version field names the backend, onnxruntime's
+    version and how many graphs :func:`~t2nav.perception.backends.cache_dir` holds.
+
+    Introduced in notebook 00.
+    """
+    backend = resolve_backend("auto")
+    graphs = cached_graphs()
+    cache = f"{len(graphs)} graph(s) in {cache_dir()}" if graphs else f"empty ({cache_dir()})"
+    if backend == "onnxruntime":
+        where = f"onnxruntime {onnxruntime_version()}; graph cache {cache}"
+    else:
+        where = "onnxruntime missing: the networks run on torch"
+    return Check("inference backend (auto)", True, f"{backend} ({where})", "", False)
 
 
 def hm3d_root() -> Path:
@@ -190,6 +220,8 @@ def run_checks(render: bool = True) -> list[Check]:
         _module("torchvision", "torchvision", "torchvision", f"{SETUP} (torchvision==0.29.1)"),
         _module("open_clip", "open_clip", "open-clip-torch", SETUP),
         check_efficientnet(),
+        _module("onnxruntime", "onnxruntime", "onnxruntime", ORT, required=False),
+        check_inference_backend(),
     ]
     if render:
         checks.append(check_miniworld())
@@ -223,11 +255,11 @@ def format_report(checks: list[Check]) -> str:
         "embedded path (MiniWorld houses): "
         + ("ready" if embedded else "NOT ready: fix the MISSING required lines above")
     )
+    mesh_route = ("trimesh", "moderngl", "MeshWorld EGL render", "HM3D data")
     routes = (
         ("HM3D path, route 1: habitat-sim (conda, navmesh)", ("habitat-sim", "HM3D data")),
-        ("HM3D path, route 2: MeshWorld (pip, mesh-derived occupancy)",
-         ("trimesh", "moderngl", "MeshWorld EGL render", "HM3D data")),
-    )  # fmt: skip
+        ("HM3D path, route 2: MeshWorld (pip, mesh-derived occupancy)", mesh_route),
+    )
     for title, names in routes:
         need = [c for c in checks if c.name in names]
         if need and all(c.ok for c in need):
