@@ -157,13 +157,15 @@ def run(args, wc, episodes, worlds, kinds, backends):
     return {col: {k: statistics.median(v) for k, v in row.items()} for col, row in per.items()}
 
 
-def table(rows, keys, title: str, fmt: str = "{:16.2f}") -> None:
-    """Print one line per key, one column per row name."""
-    head = f"{title:<26}" + "".join(f"{n:>26}" for n in rows)
+def table(rows, keys, title: str) -> None:
+    """Print one line per key, one column per row name (``onnxruntime`` shown as ``ort``)."""
+    names = [n.replace("onnxruntime", "ort") for n in rows]
+    width = max(12, *(len(n) + 2 for n in names))
+    head = f"{title:<24}" + "".join(f"{n:>{width}}" for n in names)
     print(head)
     print("-" * len(head))
     for k in keys:
-        print(f"{k:<26}" + "".join(f"{fmt.format(rows[n][k]):>26}" for n in rows))
+        print(f"{k:<24}" + "".join(f"{rows[n][k]:{width}.2f}" for n in rows))
 
 
 def main(argv=None) -> int:

@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 
 from t2nav.perception import backends
-from t2nav.perception.backends import cached_graph, resolve_backend
-from t2nav.perception.encoders import EfficientNetLite0Encoder, make_encoder, padded_chunks
+from t2nav.perception.backends import cached_graph, padded_chunks, resolve_backend
+from t2nav.perception.encoders import EfficientNetLite0Encoder, make_encoder
 
 needs_miniworld = pytest.mark.skipif(
     importlib.util.find_spec("miniworld") is None, reason="MiniWorld is not installed"

@@ -43,8 +43,11 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
+import numpy as np
+
 __all__ = [
     "BACKENDS",
+    "BATCH_SIZES",
     "CACHE_ENV",
     "EXPORT_VERSION",
     "OPSET",
@@ -54,7 +57,9 @@ __all__ = [
     "file_sha256",
     "graph_key",
     "onnxruntime_version",
+    "padded_chunks",
     "resolve_backend",
+    "run_padded",
     "session",
 ]
 
@@ -66,6 +71,8 @@ CACHE_ENV = "T2NAV_ONNX_CACHE"
 EXPORT_VERSION = 1
 #: ONNX opset of the exported graphs (onnxruntime >= 1.14 runs it).
 OPSET = 17
+#: Batch sizes :func:`run_padded` pads a call's rows to (larger calls run in chunks).
+BATCH_SIZES = (1, 2, 4, 8, 16)
 #: Sessions of a process: (graph path, threads) -> InferenceSession.
 _SESSIONS: dict[tuple[str, int], object] = {}
 
@@ -226,3 +233,33 @@ def session(path, threads: int = 1):
     sess = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
     _SESSIONS[key] = sess
     return sess
+
+
+def padded_chunks(n: int) -> list[tuple[int, int, int]]:
+    """How :func:`run_padded` runs ``n`` rows: ``[(start, stop, padded size), ...]``.
+
+    Chunks of ``BATCH_SIZES[-1]`` rows, the last one padded up to the smallest size of
+    :data:`BATCH_SIZES` that holds it. Introduced in notebook 04.
+    """
+    top = BATCH_SIZES[-1]
+    out = []
+    for start in range(0, int(n), top):
+        stop = min(start + top, int(n))
+        out.append((start, stop, next(b for b in BATCH_SIZES if b >= stop - start)))
+    return out
+
+
+def run_padded(sess, x):
+    """The first output of ``sess`` (one input ``"x"``) for the rows of ``x`` (n >= 1, ...),
+    run in :func:`padded_chunks` with zero rows as padding: a row's output depends only on how
+    many rows share the call, never on the calls before. Introduced in notebook 04.
+    """
+    x = np.asarray(x, dtype=np.float32)
+    if len(x) == 0:
+        raise ValueError(f"run_padded: x of shape {x.shape} has no rows")
+    rows = []
+    for start, stop, size in padded_chunks(len(x)):
+        batch = np.zeros((size,) + x.shape[1:], np.float32)
+        batch[: stop - start] = x[start:stop]
+        rows.append(sess.run(None, {"x": batch})[0][: stop - start])
+    return np.concatenate(rows)
