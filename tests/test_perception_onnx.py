@@ -74,6 +74,20 @@ def test_cached_graph_is_keyed_exported_once_and_never_partial(monkeypatch, tmp_
     assert backends.cached_graphs() == sorted([a, b])
 
 
+def test_doctor_reports_the_backend_and_the_cache(monkeypatch, tmp_path):
+    from t2nav import doctor
+
+    monkeypatch.setenv("T2NAV_ONNX_CACHE", str(tmp_path))
+    monkeypatch.setattr(backends, "onnxruntime_version", lambda: "")
+    check = doctor.check_inference_backend()
+    assert check.ok and check.version.startswith("torch") and "onnxruntime missing" in check.version
+    monkeypatch.setattr(backends, "onnxruntime_version", lambda: "1.32.0")
+    assert doctor.check_inference_backend().version.startswith("onnxruntime (")
+    assert "empty" in doctor.check_inference_backend().version
+    (tmp_path / "detector-0123.onnx").write_bytes(b"")
+    assert "1 graph(s)" in doctor.check_inference_backend().version
+
+
 def test_padded_chunks_by_hand():
     assert padded_chunks(0) == []
     assert padded_chunks(1) == [(0, 1, 1)]
