@@ -44,10 +44,11 @@ def find_centres(heat: torch.Tensor, threshold: float, top_k: int) -> tuple:
     flat = torch.nonzero(peaks.reshape(-1)).view(-1)
     scores = heat.reshape(-1)[flat]
     order = torch.argsort(-scores, stable=True)
+    cells = flat.tolist()
     kept: list[int] = []
     kept_cells: list[tuple[int, int]] = []
     for i in order.tolist():  # plateaus (equal neighbours) give one centre, not several
-        r, c = divmod(int(flat[i]), w4)
+        r, c = divmod(cells[i], w4)
         if all(max(abs(r - rr), abs(c - cc)) > 2 for rr, cc in kept_cells):
             kept.append(i)
             kept_cells.append((r, c))
@@ -106,12 +107,13 @@ def decode(
     mean /= count.clamp(min=1)[:, None]
     conf, best = mean.max(1)
     min_px = max(int(cfg.min_pixels_fraction * h * w), 4)
+    counts, confs, bests, peaks = count.tolist(), conf.tolist(), best.tolist(), cscore.tolist()
     found = []
     for k in range(n_k):
-        if int(count[k]) < min_px:
+        if counts[k] < min_px:
             continue
-        c = int(best[k])
-        score = float(conf[k]) * min(max(float(cscore[k]), 0.0), 1.0)
+        c = bests[k]
+        score = confs[k] * min(max(peaks[k], 0.0), 1.0)
         if score < cfg.score_threshold:
             continue
         pix = fg_np[assign_np == k]
