@@ -13,12 +13,11 @@ Encoders
   runs the network (:mod:`t2nav.perception.backends`): ``"torch"``, a traced, frozen
   TorchScript copy per batch size (a 96 px crop about 12 ms CPU on one core; 16 ms eager,
   50 ms at 224 px), or ``"onnxruntime"``, the kit's exported graph (about a sixth of that),
-  run on batches padded with blank rows to one of
-  :data:`~t2nav.perception.backends.BATCH_SIZES` (chunks of the largest
-  beyond it), so that a crop's feature depends only on how many crops share its call, never
-  on what the process encoded before. The agent encodes a frame's crops in one call, only
-  goal-category objects and only when their view improves (see
-  :mod:`t2nav.graphs.scene_graph`).
+  run on batches padded with blank rows to one of the fixed sizes
+  :data:`~t2nav.perception.backends.BATCH_SIZES` (chunks of the largest beyond it), so that
+  a crop's feature never depends on what the process encoded before (:mod:`.lite0`). The
+  agent encodes a frame's crops in one call, only goal-category objects and only when their
+  view improves (see :mod:`t2nav.graphs.scene_graph`).
 - ``"openclip:<arch>:<pretrained tag or .pt path>"``: an OpenCLIP image tower; a path loads a
   local checkpoint (no hub is reachable on the project's machines). Build it before any
   MiniWorld world: importing open_clip (torchvision -> triton) after Mesa's EGL context exists
