@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
 WORKERS=${WORKERS:-2}
-RUNS=$("$PY" -m t2nav.evaluation.cli_provenance list --root data/results)
+RUNS=$("$PY" -m t2nav.evaluation.cli.provenance list --root data/results)
 if [ -z "$RUNS" ]; then
   echo "=== provenance: skipped: no shipped results of the current schema in data/results" \
        "(reasons above)"
@@ -15,6 +15,6 @@ if [ -z "$RUNS" ]; then
 fi
 for run in $RUNS; do
   echo "=== provenance check $run"
-  "$PY" -m t2nav.evaluation.cli_provenance check --results "$run" --per-config 8 \
+  "$PY" -m t2nav.evaluation.cli.provenance check --results "$run" --per-config 8 \
     --workers "$WORKERS"
 done

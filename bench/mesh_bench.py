@@ -70,7 +70,7 @@ def _pyrender(glb: Path, cams, n: int):
 
 def _run_agent(world, episodes, cfg_name, wc, encoder):
     from t2nav.agent import AgentConfig, T2NavAgent, run_episode
-    from t2nav.evaluation.metrics import episode_metrics, metric_key
+    from t2nav.evaluation.metrics.episode import episode_metrics, metric_key
 
     succ, spls, sps = [], [], []
     for ep in episodes:

@@ -1,7 +1,7 @@
 """Time of ``t2nav reproduce``: episodes of the four configurations under each perception.
 
 Runs the first ``--episodes`` episodes of ``--split`` (default val) through
-:func:`t2nav.evaluation.runner.evaluate` (1 worker, in this process) for each configuration
+:func:`t2nav.evaluation.runs.runner.evaluate` (1 worker, in this process) for each configuration
 and perception, and prints per perception: seconds per episode, steps per second, the ratio
 to the oracle run measured in the same process, and the extrapolated wall time of the full
 run (``len(split) x 4 configurations / --workers``; 2 workers on 2 cores scale by about 1.8,
@@ -25,17 +25,17 @@ CONFIGS = ("baseline", "term", "tslc", "full")
 
 def measure(perception: str, split: str, n: int, max_steps: int | None) -> dict:
     """Seconds and steps of the first ``n`` episodes of ``split``, all four configurations."""
-    from t2nav.evaluation import jobs
-    from t2nav.evaluation.gitinfo import RunProvenance
-    from t2nav.evaluation.runner import evaluate
+    from t2nav.evaluation.runs import datasets
+    from t2nav.evaluation.runs.gitinfo import RunProvenance
+    from t2nav.evaluation.runs.runner import evaluate
 
-    dataset = jobs.load_dataset("embedded", split)
+    dataset = datasets.load_dataset("embedded", split)
     eps = list(dataset.episodes)[:n]
     overrides = {"max_steps": max_steps} if max_steps else None
     out = {"seconds": 0.0, "steps": 0, "episodes": 0, "split_size": len(dataset.episodes)}
     with tempfile.TemporaryDirectory() as tmp:
         for cfg in CONFIGS:
-            job = jobs.build_job(cfg, "embedded", split, 0, overrides, perception=perception)
+            job = datasets.build_job(cfg, "embedded", split, 0, overrides, perception=perception)
             t0 = time.perf_counter()
             lines = evaluate(job, eps, Path(tmp) / f"{cfg}.jsonl", progress=False,
                              provenance=RunProvenance(None, None))  # fmt: skip

@@ -15,16 +15,16 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "data": ("t2nav.data", "list or verify the shipped data registry"),
     "episodes": ("t2nav.worlds.cli", "generate or validate instance-image-nav episode splits"),
     "worlds": ("t2nav.worlds.mesh.cli", "export the embedded houses as HM3D-style mesh scenes"),
-    "run": ("t2nav.evaluation.cli_run", "run the agent on one episode and save its log"),
-    "evaluate": ("t2nav.evaluation.cli_evaluate", "run a configuration on a split (resumable)"),
-    "tables": ("t2nav.evaluation.cli_tables", "write Table I and II from result files"),
-    "reproduce": ("t2nav.evaluation.cli_reproduce", "run all four ablations and write tables"),
+    "run": ("t2nav.evaluation.cli.run", "run the agent on one episode and save its log"),
+    "evaluate": ("t2nav.evaluation.cli.evaluate", "run a configuration on a split (resumable)"),
+    "tables": ("t2nav.evaluation.cli.tables", "write Table I and II from result files"),
+    "reproduce": ("t2nav.evaluation.cli.reproduce", "run all four ablations and write tables"),
     "perception": ("t2nav.perception.learned.cli", "train or evaluate the learned detector"),
     "provenance": (
-        "t2nav.evaluation.cli_provenance",
+        "t2nav.evaluation.cli.provenance",
         "check shipped results trace to commits and rerun",
     ),
-    "calibrate": ("t2nav.calibrate", "set verify_score and TSLC's settings on the train split"),
+    "calibrate": ("t2nav.evaluation.calibration.sweeps", "set verify_score and TSLC's settings on the train split"),
     "course": ("t2nav.course.cli", "build the course as HTML; check the exercises' shape"),
 }
 

@@ -8,7 +8,7 @@ import json
 import pytest
 
 from t2nav.core.record import EpisodeRecord
-from t2nav.evaluation.cli_run import main
+from t2nav.evaluation.cli.run import main
 
 
 def test_help_and_missing_episode(capsys):

@@ -11,7 +11,7 @@ import pytest
 from t2nav.agent import ABLATIONS, Agent, AgentConfig, T2NavAgent, run_episode
 from t2nav.agent.log import STEP_PARTS
 from t2nav.core.record import EpisodeRecord
-from t2nav.evaluation import metrics as M
+from t2nav.evaluation.metrics import episode as M
 from t2nav.worlds.toyworld import two_room_world
 
 

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from t2nav import calibrate as C
+from t2nav.evaluation.calibration import sweeps as C
 from t2nav.topology import TSLCConfig
 from t2nav.topology.revisits import true_revisits
 from t2nav.topology.sweep import signature_table

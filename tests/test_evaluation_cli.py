@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from t2nav import cli
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
+from t2nav.evaluation.runs import files as RF
+from t2nav.evaluation.runs import lines as R
 
 
 def _line(cfg, i, s):

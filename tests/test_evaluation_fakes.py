@@ -121,7 +121,7 @@ class FakeWorld:
 
 
 def fake_world(world_config, **kwargs) -> FakeWorld:
-    """World factory for :class:`t2nav.evaluation.job.EvalJob`."""
+    """World factory for :class:`t2nav.evaluation.runs.job.EvalJob`."""
     return FakeWorld(world_config, **kwargs)
 
 
@@ -166,7 +166,7 @@ class ScriptedAgent:
 
 
 def scripted_agent(agent_config, world_config) -> ScriptedAgent:
-    """Agent factory for :class:`t2nav.evaluation.job.EvalJob`."""
+    """Agent factory for :class:`t2nav.evaluation.runs.job.EvalJob`."""
     return ScriptedAgent(agent_config, world_config)
 
 
@@ -190,7 +190,7 @@ def scripted_run_episode(world, episode, agent, seed: int = 0) -> EpisodeRecord:
 def fake_job(tmp_log_dir=None, seed: int = 0, **world_kwargs):
     """An :class:`EvalJob` on the fake world with the scripted agent."""
     from t2nav.agent.config import AgentConfig
-    from t2nav.evaluation.job import EvalJob
+    from t2nav.evaluation.runs.job import EvalJob
     from t2nav.worlds.config import WorldConfig
 
     return EvalJob(

@@ -19,12 +19,12 @@ from t2nav.core.record import (  # noqa: E402
     RunTimings,
     StepRecord,
 )
-from t2nav.evaluation import result_files as RF  # noqa: E402
-from t2nav.evaluation import results as R  # noqa: E402
-from t2nav.evaluation.animation import write_gif  # noqa: E402
-from t2nav.evaluation.episode_data import episode_key  # noqa: E402
-from t2nav.evaluation.figures import comparison_figures, pick_episodes, plot_summary  # noqa: E402
-from t2nav.evaluation.logs import log_path, read_log, write_log  # noqa: E402
+from t2nav.evaluation.reporting.animation import write_gif  # noqa: E402
+from t2nav.evaluation.reporting.figures import comparison_figures, pick_episodes, plot_summary  # noqa: E402
+from t2nav.evaluation.runs import files as RF  # noqa: E402
+from t2nav.evaluation.runs import lines as R  # noqa: E402
+from t2nav.evaluation.runs.episode_data import episode_key  # noqa: E402
+from t2nav.evaluation.runs.logs import log_path, read_log, write_log  # noqa: E402
 
 
 def test_episode_to_world_by_hand():

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from t2nav.evaluation.loops import loop_events, loop_truth, revisit_steps
+from t2nav.evaluation.metrics.loops import loop_events, loop_truth, revisit_steps
 from t2nav.topology import revisits
 
 
@@ -74,7 +74,7 @@ def test_a_detection_matches_only_the_revisits_of_its_window():
 def test_evaluation_and_calibration_score_detections_alike():
     """Same revisits and same true detections as t2nav calibrate's scoring, on random walks."""
     from t2nav.agent.config import AgentConfig
-    from t2nav.calibrate import SUCCESS_M
+    from t2nav.evaluation.calibration.sweeps import SUCCESS_M
 
     interval = AgentConfig().tslc.interval_steps
     assert (SUCCESS_M, interval) == (revisits.REVISIT_RADIUS_M, revisits.DECISION_WINDOW_STEPS)

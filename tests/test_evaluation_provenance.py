@@ -10,14 +10,16 @@ from pathlib import Path
 
 import pytest
 
-from t2nav.evaluation import cli_provenance, cli_reproduce
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
-from t2nav.evaluation.episode_data import episode_key
-from t2nav.evaluation.gitinfo import RunProvenance, commit_known, is_ancestor, run_provenance
-from t2nav.evaluation.provenance import check_run, strata, stratified_sample
-from t2nav.evaluation.runner import evaluate
-from t2nav.evaluation.tables import write_tables
+from t2nav.evaluation.cli import provenance as cli_provenance
+from t2nav.evaluation.cli import reproduce as cli_reproduce
+from t2nav.evaluation.cli.provenance import check_run
+from t2nav.evaluation.reporting.paper_tables import write_tables
+from t2nav.evaluation.runs import files as RF
+from t2nav.evaluation.runs import lines as R
+from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor, run_provenance
+from t2nav.evaluation.runs.provenance import strata, stratified_sample
+from t2nav.evaluation.runs.runner import evaluate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from test_evaluation_fakes import fake_episodes, fake_job  # noqa: E402

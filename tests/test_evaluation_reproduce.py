@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
+from t2nav.evaluation.runs import files as RF
+from t2nav.evaluation.runs import lines as R
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from test_agent_verification import NoIdWorld  # noqa: E402
@@ -52,7 +52,7 @@ def _check_run(run, perception, n):
 @pytest.mark.slow
 def test_reproduce_fast_oracle_writes_lines_tables_and_figures(tmp_path, capsys):
     _needs_sim()
-    from t2nav.evaluation.cli_reproduce import main
+    from t2nav.evaluation.cli.reproduce import main
 
     args = ["--fast", "--limit", "2", "--workers", "1", "--out", str(tmp_path), "--no-progress",
             "--figure-episodes", "1", "--resamples", "200", "--perception", "oracle"]  # fmt: skip
@@ -103,14 +103,14 @@ def fake_learned_agent(agent_config, world_config):
 
 
 def no_id_world(world_config, **kwargs):
-    from t2nav.evaluation.factories import minihouse_world
+    from t2nav.evaluation.runs.worlds import minihouse_world
 
     return NoIdWorld(minihouse_world(world_config, **kwargs))
 
 
 def _learned_is_available() -> bool:
     from t2nav.agent.config import AgentConfig
-    from t2nav.evaluation.factories import accepts_render_ids
+    from t2nav.evaluation.runs.worlds import accepts_render_ids
     from t2nav.perception.learned.detector import DEFAULT_WEIGHTS
     from t2nav.worlds.minihouse import MiniHouseWorld
 
@@ -121,11 +121,11 @@ def _learned_is_available() -> bool:
 @pytest.mark.slow
 def test_reproduce_fast_learned_path_with_a_stand_in_detector(tmp_path, capsys, monkeypatch):
     _needs_sim()
-    from t2nav.evaluation import cli_reproduce
-    from t2nav.evaluation.factories import accepts_render_ids, minihouse_world
+    from t2nav.evaluation.cli import reproduce as cli_reproduce
+    from t2nav.evaluation.runs.worlds import accepts_render_ids, minihouse_world
     from t2nav.worlds.minihouse import MiniHouseWorld
 
-    real_build = cli_reproduce.jobs.build_job
+    real_build = cli_reproduce.datasets.build_job
 
     def build(config, *args, perception=None, **kwargs):
         job = real_build(config, *args, perception="oracle", **kwargs)
@@ -162,7 +162,7 @@ def test_reproduce_fast_with_the_kits_learned_detector(tmp_path, capsys):
             "learned perception needs AgentConfig.perception, MiniHouseWorld(render_ids="
             "False) and the shipped detector weights: not all are in this build"
         )
-    from t2nav.evaluation.cli_reproduce import main
+    from t2nav.evaluation.cli.reproduce import main
 
     rc = main(
         [

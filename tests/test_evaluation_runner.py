@@ -14,10 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
-from t2nav.evaluation.logs import read_log
-from t2nav.evaluation.runner import evaluate
+from t2nav.evaluation.runs import files as RF
+from t2nav.evaluation.runs import lines as R
+from t2nav.evaluation.runs.logs import read_log
+from t2nav.evaluation.runs.runner import evaluate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from test_evaluation_fakes import (  # noqa: E402
@@ -132,7 +132,7 @@ _CHILD = """
 import sys
 sys.path.insert(0, {tests!r})
 from test_evaluation_fakes import fake_episodes, fake_job
-from t2nav.evaluation.runner import evaluate
+from t2nav.evaluation.runs.runner import evaluate
 evaluate(fake_job(step_sleep_s=0.01), fake_episodes({n}), {out!r}, workers={workers},
          progress=False)
 """
@@ -188,8 +188,8 @@ def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
     from test_evaluation_fakes import toy_episodes, toy_world
 
     from t2nav.agent.config import AgentConfig
-    from t2nav.evaluation.factories import t2nav_agent
-    from t2nav.evaluation.job import EvalJob
+    from t2nav.evaluation.runs.job import EvalJob
+    from t2nav.evaluation.runs.worlds import t2nav_agent
     from t2nav.worlds.config import WorldConfig
 
     job = EvalJob("full", AgentConfig(), WorldConfig(max_steps=120), "toy", 0, toy_world, {},
@@ -201,7 +201,7 @@ def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
 
 
 def test_lines_from_changed_episode_data_are_refused(tmp_path):
-    from t2nav.evaluation.episode_data import data_hashes, episode_key
+    from t2nav.evaluation.runs.episode_data import data_hashes, episode_key
 
     class _DS:
         def __init__(self, eps):
@@ -242,7 +242,7 @@ def test_an_episode_function_must_return_a_record(tmp_path):
 
 
 def test_lines_record_the_commit_the_run_started_from(tmp_path):
-    from t2nav.evaluation.gitinfo import run_provenance
+    from t2nav.evaluation.runs.gitinfo import run_provenance
 
     prov = run_provenance([tmp_path])
     lines = evaluate(fake_job(), fake_episodes(2), tmp_path / "r.jsonl", progress=False)

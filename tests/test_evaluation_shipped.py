@@ -16,10 +16,11 @@ import os
 import pytest
 
 from t2nav.core.paths import DATA_DIR
-from t2nav.evaluation import results as R
-from t2nav.evaluation.cli_provenance import current_runs
-from t2nav.evaluation.provenance import check_commits, check_reruns, check_tables
-from t2nav.evaluation.runs import load_perceptions
+from t2nav.evaluation.cli.provenance import current_runs
+from t2nav.evaluation.reporting.paper_tables import check_tables
+from t2nav.evaluation.runs import lines as R
+from t2nav.evaluation.runs.folders import load_perceptions
+from t2nav.evaluation.runs.provenance import check_commits, check_reruns
 
 ROOT = DATA_DIR / "results"
 CONFIGS = ("baseline", "term", "tslc", "full")

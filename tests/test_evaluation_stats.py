@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from t2nav.evaluation.stats import (
+from t2nav.evaluation.reporting.stats import (
     bootstrap_ci,
     bootstrap_means,
     paired_bootstrap_ci,

@@ -156,7 +156,7 @@ def _small_run(tmp_path):
     import subprocess
     import sys
 
-    from t2nav.evaluation import jobs
+    from t2nav.evaluation.runs import datasets
 
     for module in ("torch", "miniworld"):  # the agent's encoder and the embedded world
         if importlib.util.find_spec(module) is None:  # not imported here: see above
@@ -170,12 +170,12 @@ def _small_run(tmp_path):
                 "--log-dir", str(tmp_path / "logs" / cfg)]  # fmt: skip
         done = subprocess.run(args, env=env, capture_output=True, text=True, timeout=600)
         assert done.returncode == 0, done.stderr[-2000:]
-    return tmp_path, jobs.load_dataset("embedded", "ci")
+    return tmp_path, datasets.load_dataset("embedded", "ci")
 
 
 def test_evaluation_figures_are_legible(tmp_path):
-    from t2nav.evaluation.figures import comparison_figures, plot_summary
-    from t2nav.evaluation.runs import load_perceptions
+    from t2nav.evaluation.reporting.figures import comparison_figures, plot_summary
+    from t2nav.evaluation.runs.folders import load_perceptions
     from t2nav.worlds.episodes import load_split, scene_basename
     from t2nav.worlds.scene import SceneSpec
     from t2nav.worlds.topdown import plot_topdown

@@ -134,14 +134,14 @@ def test_evaluate_hm3d_world_mesh_on_exported_files(exported, tmp_path, capsys):
     """``t2nav evaluate --dataset hm3d --world mesh`` runs MeshWorld on HM3D-format files."""
     import json
 
-    from t2nav.evaluation import jobs
-    from t2nav.evaluation.cli_evaluate import main as evaluate_main
+    from t2nav.evaluation.cli.evaluate import main as evaluate_main
+    from t2nav.evaluation.runs import datasets
     from t2nav.worlds.config import UNIGOAL
 
     root, scenes = str(exported / "instance_imagenav"), str(exported)
-    job = jobs.build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes, world="mesh")
+    job = datasets.build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes, world="mesh")
     assert job.world_config == UNIGOAL and job.split == "hm3d-mesh/ci"  # reproduce's profile
-    hab = jobs.build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes,
+    hab = datasets.build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes,
                          world="mesh", profile="habitat")  # fmt: skip
     assert hab.world_config.agent_radius_m == 0.18 and hab.agent_config.inflate_m >= 0.18
     out = tmp_path / "mesh.jsonl"

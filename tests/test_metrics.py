@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from t2nav.core.record import AgentLog, EpisodeRecord, RunTimings
-from t2nav.evaluation.metrics import (
+from t2nav.evaluation.metrics.episode import (
     SUCCESS_DISTANCES_M,
     episode_metrics,
     metric_key,
@@ -18,7 +18,7 @@ from t2nav.evaluation.metrics import (
     success,
     summarize,
 )
-from t2nav.evaluation.results import FIELDS
+from t2nav.evaluation.runs.lines import FIELDS
 
 # Four forward steps and two turns in place: 0.25 * 4 = 1.0 m travelled.
 L_PATH = [

@@ -6,14 +6,14 @@ import json
 
 import pytest
 
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
-from t2nav.evaluation.cited import TABLE1_CITED, TABLE2_PAPER, TEXT_GAINS
-from t2nav.evaluation.counts import loop_scores, stop_counts, stops_and_loops
-from t2nav.evaluation.module_effects import module_effects
-from t2nav.evaluation.runs import load_perceptions
-from t2nav.evaluation.tables import load_runs, table_one, table_two, write_tables
-from t2nav.evaluation.tabular import Table, latex_escape
+from t2nav.evaluation.reporting.cited import TABLE1_CITED, TABLE2_PAPER, TEXT_GAINS
+from t2nav.evaluation.reporting.module_effects import module_effects
+from t2nav.evaluation.reporting.paper_tables import load_runs, table_one, table_two, write_tables
+from t2nav.evaluation.reporting.stops_loops import loop_scores, stop_counts, stops_and_loops
+from t2nav.evaluation.reporting.table_format import Table, latex_escape
+from t2nav.evaluation.runs import files as RF
+from t2nav.evaluation.runs import lines as R
+from t2nav.evaluation.runs.folders import load_perceptions
 
 
 def test_markdown_expected_text():

@@ -1,4 +1,4 @@
-"""Default world and agent factories of :class:`~t2nav.evaluation.job.EvalJob`.
+"""Default world and agent factories of :class:`~t2nav.evaluation.runs.job.EvalJob`.
 
 Module-level functions, so that ``spawn`` workers and Dask can pickle them by name. The
 worlds import their simulators (MiniWorld, habitat-sim) on construction, in the worker.

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
-from t2nav.evaluation.results import config_hash
+from t2nav.evaluation.runs.lines import config_hash
 from t2nav.worlds.episodes import scene_basename
 
 

@@ -1,4 +1,4 @@
-"""From command-line choices to an :class:`~t2nav.evaluation.job.EvalJob` and its episodes.
+"""From command-line choices to an :class:`~t2nav.evaluation.runs.job.EvalJob` and its episodes.
 
 Two datasets:
 
@@ -15,10 +15,10 @@ Two datasets:
 Result files default to ``results/<label>_<split>/<perception>/<config>.jsonl``, ``label`` =
 :func:`dataset_label` (``hm3d-mesh`` for MeshWorld runs, so they never mix with habitat's).
 
-**Perception** (``oracle`` or ``learned``, :data:`t2nav.evaluation.job.PERCEPTIONS`) is an
+**Perception** (``oracle`` or ``learned``, :data:`t2nav.evaluation.runs.job.PERCEPTIONS`) is an
 axis of the job: it goes into ``AgentConfig.perception`` (refused clearly for ``learned``
 when this build's AgentConfig has no such field) and, for ``learned``, the world is built
-with ``render_ids=False`` (:mod:`t2nav.evaluation.factories`).
+with ``render_ids=False`` (:mod:`t2nav.evaluation.runs.worlds`).
 
 Introduced in notebook 06.
 """
@@ -32,15 +32,15 @@ from pathlib import Path
 from typing import Any
 
 from t2nav.agent.config import AgentConfig
-from t2nav.evaluation.episode_data import data_hashes, distractor_counts
-from t2nav.evaluation.factories import (
+from t2nav.evaluation.runs.episode_data import data_hashes, distractor_counts
+from t2nav.evaluation.runs.job import PERCEPTIONS, EvalJob
+from t2nav.evaluation.runs.worlds import (
     check_render_ids,
     habitat_world,
     mesh_world,
     minihouse_world,
     t2nav_agent,
 )
-from t2nav.evaluation.job import PERCEPTIONS, EvalJob
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.episodes import load_split
 from t2nav.worlds.habitat import HabitatWorld, import_habitat_sim

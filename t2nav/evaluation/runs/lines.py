@@ -1,7 +1,7 @@
 """Per-episode result lines: their schema, the configuration hash, the line's JSON text.
 
 One evaluation run writes one file of JSON lines, one object per episode (see
-:data:`FIELDS`; the files themselves are :mod:`t2nav.evaluation.result_files`). Choices made
+:data:`FIELDS`; the files themselves are :mod:`t2nav.evaluation.runs.files`). Choices made
 here, each for a reason:
 
 - **Determinism.** Every field but :data:`NONDETERMINISTIC_FIELDS` (wall time and the
@@ -15,12 +15,12 @@ here, each for a reason:
   house spec it ran on, so results computed on since-regenerated data are refused on resume
   and caught by the shipped-results test instead of being mixed into a table.
 - **Provenance.** Each line records the kit's git commit and whether its tree was clean
-  when the run started (:mod:`t2nav.evaluation.provenance`), so that a shipped result can be
+  when the run started (:mod:`t2nav.evaluation.runs.provenance`), so that a shipped result can be
   traced to committed code; these fields, like timing, are excluded from rerun comparisons.
 - **Schema 2** adds ``perception``, ``stop_kind``, ``lookalike``, the loop ground truth
-  (:mod:`t2nav.evaluation.loops`), ``git_commit`` and ``tree_clean``; files of another
-  schema are refused when read (:func:`t2nav.evaluation.result_files.read_results`).
-- **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics` names them
+  (:mod:`t2nav.evaluation.metrics.loops`), ``git_commit`` and ``tree_clean``; files of another
+  schema are refused when read (:func:`t2nav.evaluation.runs.files.read_results`).
+- **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
   (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
 
 Introduced in notebook 06.

@@ -14,7 +14,7 @@ Choices
 -------
 - Both thresholds are reported everywhere: 1.0 m (the paper's, UniGoal's and IEVE's protocol)
   and 0.1 m (habitat-lab's InstanceImageNav benchmark). Metric names are the result line's
-  field names (:data:`t2nav.evaluation.results.FIELDS`): ``success_1m``, ``spl_0p1m``
+  field names (:data:`t2nav.evaluation.runs.lines.FIELDS`): ``success_1m``, ``spl_0p1m``
   (:func:`metric_key`), ``d0_m``, ``distance_to_goal_m``, ``path_length_m``.
 - :func:`record_metrics` is the one place where an episode's metrics are computed from the
   world (``t2nav run``, the runner, notebook 05 all call it).

@@ -22,19 +22,19 @@ import sys
 
 from t2nav.agent.config import ABLATIONS
 from t2nav.core.paths import RESULTS_DIR
-from t2nav.evaluation import jobs
-from t2nav.evaluation.job import PERCEPTIONS
-from t2nav.evaluation.runner import evaluate
+from t2nav.evaluation.runs import datasets
+from t2nav.evaluation.runs.job import PERCEPTIONS
+from t2nav.evaluation.runs.runner import evaluate
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """Options shared by ``evaluate`` and ``reproduce``. Introduced in notebook 06."""
     p.add_argument("--dataset", choices=("embedded", "hm3d"), default="embedded")
-    p.add_argument("--world", choices=jobs.WORLDS, default=None,
+    p.add_argument("--world", choices=datasets.WORLDS, default=None,
                    help="hm3d only: habitat (habitat-sim, navmesh; default) or mesh (MeshWorld, "
                         "occupancy from the mesh; its numbers are not habitat-sim's)")  # fmt: skip
     p.add_argument("--profile", choices=("unigoal", "habitat", "embedded"), default=None,
-                   help=f"hm3d only: embodiment profile (default {jobs.HM3D_PROFILE}, the "
+                   help=f"hm3d only: embodiment profile (default {datasets.HM3D_PROFILE}, the "
                         "paper's baseline; habitat = habitat-lab's benchmark)")  # fmt: skip
     p.add_argument(
         "--episodes-root",
@@ -67,7 +67,7 @@ def world_choice(args) -> tuple[str, str]:
     if args.dataset != "hm3d" and (args.world or args.profile):
         raise ValueError("--world and --profile apply to --dataset hm3d (the embedded dataset "
                          "runs MiniHouseWorld with the embedded profile)")  # fmt: skip
-    return args.world or "habitat", args.profile or jobs.HM3D_PROFILE
+    return args.world or "habitat", args.profile or datasets.HM3D_PROFILE
 
 
 def episodes_of(args, dataset):
@@ -98,7 +98,7 @@ def main(argv: list[str]) -> int:
     args = p.parse_args(argv)
     try:
         world, profile = world_choice(args)
-        job = jobs.build_job(
+        job = datasets.build_job(
             args.config,
             args.dataset,
             args.split,
@@ -111,12 +111,12 @@ def main(argv: list[str]) -> int:
             profile=profile,
             perception=args.perception,
         )
-        dataset = jobs.load_dataset(
+        dataset = datasets.load_dataset(
             args.dataset, args.split, args.episodes_root, args.scenes_dir, world
         )
         eps = episodes_of(args, dataset)
-        label = jobs.dataset_label(args.dataset, world)
-        out = args.out or jobs.default_out(RESULTS_DIR, label, args.split, args.config,
+        label = datasets.dataset_label(args.dataset, world)
+        out = args.out or datasets.default_out(RESULTS_DIR, label, args.split, args.config,
                                            job.perception)  # fmt: skip
         lines = evaluate(
             job,
@@ -125,8 +125,8 @@ def main(argv: list[str]) -> int:
             workers=args.workers,
             backend=args.backend,
             client=args.scheduler,
-            distractors=jobs.distractors_for(args.dataset, dataset, args.scenes_dir),
-            data_hashes=jobs.data_hashes_for(args.dataset, dataset, args.scenes_dir),
+            distractors=datasets.distractors_for(args.dataset, dataset, args.scenes_dir),
+            data_hashes=datasets.data_hashes_for(args.dataset, dataset, args.scenes_dir),
             progress=not args.no_progress,
         )
     except ValueError as exc:

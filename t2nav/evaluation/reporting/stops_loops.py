@@ -3,7 +3,7 @@
 - **Stop kinds** (``stop_kind`` of the result lines): ``verified`` (STOP after a passed
   verification), ``final_guess`` (STOP at the best candidate seen, no threshold), ``none``
   (the step budget ran out).
-- **Loop detection** against the ground-truth revisits of :mod:`t2nav.evaluation.loops`:
+- **Loop detection** against the ground-truth revisits of :mod:`t2nav.evaluation.metrics.loops`:
   precision = true detections / detections, recall = detected true loop events / true loop
   events, both summed over the episodes of a configuration (``–`` when the denominator is 0,
   and ``– (no TSLC)`` for the configurations without TSLC, which detect nothing).
@@ -17,8 +17,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from t2nav.core.record import STOP_KINDS
-from t2nav.evaluation.runs import CONFIGS, by_perception
-from t2nav.evaluation.tabular import Table
+from t2nav.evaluation.reporting.table_format import Table
+from t2nav.evaluation.runs.folders import CONFIGS, by_perception
 
 
 def stop_counts(lines: Sequence[dict[str, Any]]) -> dict[str, int]:

@@ -7,23 +7,23 @@ before looking at outcomes:
 - **look-alike** episodes (a same-category distractor with the goal's mesh and colour,
   ``lookalike`` of the episode) against the rest: where TeRM's identity keeping should matter;
 - episodes with **true loops** against the rest: where the run *without* the module revisited
-  a place (ground truth from the world positions, :mod:`t2nav.evaluation.loops`), i.e. where
+  a place (ground truth from the world positions, :mod:`t2nav.evaluation.metrics.loops`), i.e. where
   TSLC should get the agent out. The run without the module is used so that the split does
   not depend on what the module did.
 
 One block of rows per perception; a note gives TSLC's loop-detection precision and recall
-per configuration against the same ground truth (:func:`t2nav.evaluation.counts.loop_scores`).
+per configuration against the same ground truth (:func:`t2nav.evaluation.reporting.stops_loops.loop_scores`).
 
 Introduced in notebook 06.
 """
 
 from __future__ import annotations
 
-from t2nav.evaluation.counts import loop_scores
-from t2nav.evaluation.results import line_key
-from t2nav.evaluation.runs import by_perception
-from t2nav.evaluation.stats import paired_difference
-from t2nav.evaluation.tabular import Table
+from t2nav.evaluation.reporting.stats import paired_difference
+from t2nav.evaluation.reporting.stops_loops import loop_scores
+from t2nav.evaluation.reporting.table_format import Table
+from t2nav.evaluation.runs.folders import by_perception
+from t2nav.evaluation.runs.lines import line_key
 
 #: (module, with it, without it): the paired comparisons that isolate each module.
 MODULE_PAIRS = (

@@ -2,7 +2,7 @@
 
 Computed after the episode from the world positions of its record (never shown to the agent),
 so that TSLC's detections can be scored as a detector (precision and recall per
-configuration, :mod:`t2nav.evaluation.counts`).
+configuration, :mod:`t2nav.evaluation.reporting.stops_loops`).
 
 The definition is :mod:`t2nav.topology.revisits`'s, the one ``t2nav calibrate`` chooses
 TSLC's settings with (one radius, gap, excursion and window, so calibration and evaluation

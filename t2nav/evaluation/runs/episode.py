@@ -1,7 +1,7 @@
 """One episode -> one result line: a fresh agent, the record, metrics from the world.
 
 - **Metrics** come from the world, not from the agent's log
-  (:func:`t2nav.evaluation.metrics.record_metrics`): d0 is the world's geodesic distance from
+  (:func:`t2nav.evaluation.metrics.episode.record_metrics`): d0 is the world's geodesic distance from
   the first recorded position, the final distance from the last one, path length sums the
   recorded world positions, success needs STOP as the last action.
 - The episode function returns a typed :class:`~t2nav.core.record.EpisodeRecord`; every
@@ -11,9 +11,9 @@
 - **Schema 2 fields**: ``perception`` is the job's (and must be what the agent's log says),
   ``stop_kind`` the log's (an agent that stopped but left it at ``"none"`` gets it from its
   last accepted verification), ``lookalike`` the episode's ``info["lookalike"]`` (False when
-  absent), the loop ground truth from the world positions (:mod:`t2nav.evaluation.loops`),
+  absent), the loop ground truth from the world positions (:mod:`t2nav.evaluation.metrics.loops`),
   and ``git_commit`` / ``tree_clean`` as recorded when the run started.
-- **Logs** (optional, ``EvalJob.log_dir``): the slimmed record (:mod:`t2nav.evaluation.logs`).
+- **Logs** (optional, ``EvalJob.log_dir``): the slimmed record (:mod:`t2nav.evaluation.runs.logs`).
 
 Introduced in notebook 06.
 """
@@ -26,12 +26,12 @@ from typing import Any
 import numpy as np
 
 from t2nav.core.record import EpisodeRecord
-from t2nav.evaluation.episode_data import episode_key
-from t2nav.evaluation.job import EvalJob
-from t2nav.evaluation.logs import write_log
-from t2nav.evaluation.loops import loop_truth
-from t2nav.evaluation.metrics import record_metrics
-from t2nav.evaluation.results import make_line, package_versions
+from t2nav.evaluation.metrics.episode import record_metrics
+from t2nav.evaluation.metrics.loops import loop_truth
+from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.job import EvalJob
+from t2nav.evaluation.runs.lines import make_line, package_versions
+from t2nav.evaluation.runs.logs import write_log
 
 
 def _round(v: Any) -> Any:
@@ -82,7 +82,7 @@ def run_one(
     world : World, built by ``job.world_factory``
     episode : an episode the world accepts
     distractors : int, other same-category objects in the goal's house
-    data_hash : str, hash of the episode's data (:func:`~t2nav.evaluation.episode_data.data_hashes`)
+    data_hash : str, hash of the episode's data (:func:`~t2nav.evaluation.runs.episode_data.data_hashes`)
     provenance : dict with ``git_commit`` and ``tree_clean`` (None: both None)
 
     Raises

@@ -1,7 +1,7 @@
-"""Provenance of a run folder: its lines name known commits, rerun identically, and its
-tables regenerate byte for byte.
+"""Provenance of a run folder's lines: they name known commits and rerun identically.
 
-Three checks (``t2nav provenance check``, CI's ``.ci/provenance.sh``):
+Three checks make ``t2nav provenance check`` (CI's ``.ci/provenance.sh``,
+:func:`t2nav.evaluation.cli.provenance.check_run`); the first two are here:
 
 a. **Commits** (:func:`check_commits`): every line records a ``git_commit`` that is a commit
    of this repository and an ancestor of ``HEAD``, and ``tree_clean`` true.
@@ -11,9 +11,9 @@ b. **Reruns** (:func:`stratified_sample`, :func:`check_reruns`): per perception 
    ``term`` against ``baseline`` or ``full`` against ``tslc`` differ in success; TSLC changed
    it; each stop kind; look-alike; success and failure), rerun to exactly the same lines
    apart from timing, machine description and provenance fields
-   (:func:`t2nav.evaluation.results.deterministic_view` with ``provenance=False``).
-c. **Tables** (:func:`check_tables`): ``tables/`` regenerates byte for byte from the lines
-   with the arguments in its ``params.json``.
+   (:func:`t2nav.evaluation.runs.lines.deterministic_view` with ``provenance=False``).
+c. **Tables** (:func:`t2nav.evaluation.reporting.paper_tables.check_tables`): ``tables/``
+   regenerates byte for byte from the lines with the arguments in its ``params.json``.
 
 Each check returns a list of problems (empty: passed), each naming file, episode and field.
 
@@ -22,21 +22,17 @@ Introduced in notebook 06.
 
 from __future__ import annotations
 
-import json
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from t2nav.evaluation import jobs
-from t2nav.evaluation.episode_data import episode_key
-from t2nav.evaluation.gitinfo import RunProvenance, commit_known, is_ancestor
-from t2nav.evaluation.results import deterministic_view, line_key
-from t2nav.evaluation.runner import evaluate
-from t2nav.evaluation.runs import load_perceptions
-from t2nav.evaluation.tables import PARAMS_FILE, write_tables
+from t2nav.evaluation.runs import datasets
+from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor
+from t2nav.evaluation.runs.lines import deterministic_view, line_key
+from t2nav.evaluation.runs.runner import evaluate
 
 #: A rerunner: ``(perception, config, lines, workers) -> rerun lines`` of those episodes.
 Rerunner = Callable[[str, str, list, int], list]
@@ -160,19 +156,19 @@ def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None =
         label, split = str(lines[0]["split"]).split("/", 1)
         if label != "embedded":
             raise ValueError(f"reruns cover the embedded dataset only, not {label!r}")
-        dataset = jobs.load_dataset("embedded", split, episodes_root, scenes_dir)
+        dataset = datasets.load_dataset("embedded", split, episodes_root, scenes_dir)
         by_key = {episode_key(e): e for e in dataset.episodes}
         missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
         if missing:
             raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
-        job = jobs.build_job(config, "embedded", split, int(lines[0]["seed"]),
+        job = datasets.build_job(config, "embedded", split, int(lines[0]["seed"]),
                              episodes_root=episodes_root, scenes_dir=scenes_dir,
                              perception=perception)  # fmt: skip
         with tempfile.TemporaryDirectory() as tmp:
             return evaluate(job, [by_key[line_key(ln)] for ln in lines], Path(tmp) / "r.jsonl",
                             workers=workers, progress=False,
-                            distractors=jobs.distractors_for("embedded", dataset, scenes_dir),
-                            data_hashes=jobs.data_hashes_for("embedded", dataset, scenes_dir),
+                            distractors=datasets.distractors_for("embedded", dataset, scenes_dir),
+                            data_hashes=datasets.data_hashes_for("embedded", dataset, scenes_dir),
                             provenance=RunProvenance(None, None))  # fmt: skip
 
     return rerun
@@ -203,51 +199,3 @@ def check_reruns(
                 continue
             problems += compare_lines(lines, rerun, where)
     return problems
-
-
-def check_tables(run_dir: str | Path) -> list[str]:
-    """Problems where ``<run_dir>/tables`` does not regenerate byte for byte.
-
-    Introduced in notebook 06.
-    """
-    shipped = Path(run_dir) / "tables"
-    params_path = shipped / PARAMS_FILE
-    if not params_path.is_file():
-        return [f"{params_path}: missing (the tables' arguments), cannot regenerate"]
-    params: dict[str, Any] = json.loads(params_path.read_text(encoding="utf-8"))
-    with tempfile.TemporaryDirectory() as tmp:
-        write_tables(run_dir, tmp, params["dataset"], params["n_resamples"], params["seed"],
-                     params.get("perceptions"))  # fmt: skip
-        fresh = {p.name: p.read_bytes() for p in Path(tmp).iterdir()}
-    old = {p.name: p.read_bytes() for p in shipped.iterdir() if p.is_file()}
-    problems = [f"{shipped / n}: not regenerated from the lines"
-                for n in sorted(set(old) - set(fresh))]  # fmt: skip
-    problems += [f"{shipped / n}: missing" for n in sorted(set(fresh) - set(old))]
-    problems += [f"{shipped / n}: differs from the table regenerated from the lines"
-                 for n in sorted(set(old) & set(fresh)) if old[n] != fresh[n]]  # fmt: skip
-    return problems
-
-
-def check_run(
-    run_dir: str | Path,
-    per_config: int = 8,
-    seed: int = 0,
-    workers: int = 1,
-    rerunner: Rerunner | None = None,
-    rerun: bool = True,
-) -> dict[str, list[str]]:
-    """All three checks of ``run_dir``: ``{"commits": [...], "reruns": [...], "tables": [...]}``.
-
-    Raises
-    ------
-    ValueError
-        If ``run_dir`` holds no result lines (or lines of another schema).
-
-    Introduced in notebook 06.
-    """
-    runs = load_perceptions(run_dir)
-    if not runs:
-        raise ValueError(f"{run_dir}: no <perception>/<config>.jsonl result files")
-    out = {"commits": check_commits(runs), "tables": check_tables(run_dir)}
-    out["reruns"] = check_reruns(runs, per_config, seed, workers, rerunner) if rerun else []
-    return out

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from t2nav.evaluation.metrics import SUCCESS_DISTANCES_M, metric_key
-from t2nav.evaluation.results import line_key
+from t2nav.evaluation.metrics.episode import SUCCESS_DISTANCES_M, metric_key
+from t2nav.evaluation.runs.lines import line_key
 
 #: Metrics summarised in the tables: (result-line field, label), e.g. ("spl_0p1m", "SPL@0.1m").
 METRICS = tuple(
@@ -163,7 +163,7 @@ def summarize(
 
     Parameters
     ----------
-    lines : result lines (see :mod:`t2nav.evaluation.results`)
+    lines : result lines (see :mod:`t2nav.evaluation.runs.lines`)
 
     Introduced in notebook 06.
     """

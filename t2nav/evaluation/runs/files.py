@@ -21,7 +21,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from t2nav.evaluation.results import check_schema, dumps_line, line_key
+from t2nav.evaluation.runs.lines import check_schema, dumps_line, line_key
 
 
 def read_results(path: str | os.PathLike) -> list[dict[str, Any]]:
@@ -35,7 +35,7 @@ def read_results(path: str | os.PathLike) -> list[dict[str, Any]]:
     ------
     ValueError
         If a complete line is not valid JSON (names the file and line number), or is of
-        another result schema (:func:`t2nav.evaluation.results.check_schema`: names the
+        another result schema (:func:`t2nav.evaluation.runs.lines.check_schema`: names the
         file, line, field and value).
 
     Introduced in notebook 06.

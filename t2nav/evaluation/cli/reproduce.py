@@ -25,7 +25,7 @@ interruption continues where it stopped.
 ``--perception`` is ``learned`` (default), ``oracle`` or ``both``. Writing into ``data/``
 (shipping results) is refused from a dirty git tree, outside git, and onto lines of another
 commit, so that every shipped line names the commit that computed it
-(:mod:`t2nav.evaluation.gitinfo`).
+(:mod:`t2nav.evaluation.runs.gitinfo`).
 
 Introduced in notebook 06.
 """
@@ -39,16 +39,16 @@ from pathlib import Path
 
 from t2nav.agent.config import ABLATIONS
 from t2nav.core.paths import DATA_DIR, RESULTS_DIR
-from t2nav.evaluation import jobs
-from t2nav.evaluation.animation import episode_gif
-from t2nav.evaluation.cli_evaluate import add_run_arguments, episodes_of, world_choice
-from t2nav.evaluation.episode_data import episode_key
-from t2nav.evaluation.figures import comparison_figures, pick_episodes
-from t2nav.evaluation.gitinfo import RunProvenance, run_provenance
-from t2nav.evaluation.job import PERCEPTIONS
-from t2nav.evaluation.result_files import read_results
-from t2nav.evaluation.runner import evaluate
-from t2nav.evaluation.tables import write_tables
+from t2nav.evaluation.cli.evaluate import add_run_arguments, episodes_of, world_choice
+from t2nav.evaluation.reporting.animation import episode_gif
+from t2nav.evaluation.reporting.figures import comparison_figures, pick_episodes
+from t2nav.evaluation.reporting.paper_tables import write_tables
+from t2nav.evaluation.runs import datasets
+from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.files import read_results
+from t2nav.evaluation.runs.gitinfo import RunProvenance, run_provenance
+from t2nav.evaluation.runs.job import PERCEPTIONS
+from t2nav.evaluation.runs.runner import evaluate
 from t2nav.worlds.episodes import scene_basename
 from t2nav.worlds.scene import SceneSpec
 
@@ -83,7 +83,7 @@ def _figures(args, run_dir: Path, dataset, out_dir: Path, perception: str) -> li
     full = read_results(run_dir / "full.jsonl")
     key = pick_episodes(full, base, 1)[0]
     episode = {episode_key(e): e for e in dataset.episodes}[key]
-    job = jobs.build_job("full", args.dataset, _split(args), args.seed, _world_overrides(args),
+    job = datasets.build_job("full", args.dataset, _split(args), args.seed, _world_overrides(args),
                          scenes_dir=args.scenes_dir, perception=perception)  # fmt: skip
     world = job.world_factory(job.world_config, **job.world_kwargs)
     try:
@@ -167,7 +167,7 @@ def main(argv: list[str]) -> int:
     t_start = time.perf_counter()
     try:
         world, profile = world_choice(args)
-        run_dir = Path(args.out) / f"{jobs.dataset_label(args.dataset, world)}_{split}"
+        run_dir = Path(args.out) / f"{datasets.dataset_label(args.dataset, world)}_{split}"
         perceptions = perceptions_of(args.perception)
         flat = sorted(p.name for p in run_dir.glob("*.jsonl"))
         if flat:
@@ -176,15 +176,15 @@ def main(argv: list[str]) -> int:
                 ", ...); move or delete them: runs now go to <perception>/"
             )
         prov = shipping_provenance(run_dir)
-        dataset = jobs.load_dataset(args.dataset, split, args.episodes_root, args.scenes_dir,
+        dataset = datasets.load_dataset(args.dataset, split, args.episodes_root, args.scenes_dir,
                                     world)  # fmt: skip
         eps = episodes_of(args, dataset)
-        distractors = jobs.distractors_for(args.dataset, dataset, args.scenes_dir)
-        hashes = jobs.data_hashes_for(args.dataset, dataset, args.scenes_dir)
+        distractors = datasets.distractors_for(args.dataset, dataset, args.scenes_dir)
+        hashes = datasets.data_hashes_for(args.dataset, dataset, args.scenes_dir)
         for perception in perceptions:
             p_dir = run_dir / perception
             for cfg in args.configs:
-                job = jobs.build_job(
+                job = datasets.build_job(
                     cfg, args.dataset, split, args.seed, _world_overrides(args),
                     episodes_root=args.episodes_root, scenes_dir=args.scenes_dir,
                     log_dir=str(p_dir / "logs" / cfg) if cfg in LOGGED else None,

@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from t2nav.agent.episode import run_episode
-from t2nav.evaluation.factories import minihouse_world, t2nav_agent
-from t2nav.evaluation.results import config_hash
+from t2nav.evaluation.runs.lines import config_hash
+from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent
 
 #: The perception axis: the world's exact masks and labels, or the kit's learned detector.
 PERCEPTIONS = ("oracle", "learned")
@@ -33,9 +33,9 @@ class EvalJob:
     episode_fn : callable ``(world, episode, agent, seed) -> EpisodeRecord``, module-level
         (default :func:`t2nav.agent.episode.run_episode`)
     log_dir : str or None; when set, each episode's record is written to
-        ``<log_dir>/<scene>__<episode_id>.json.gz`` (:func:`t2nav.evaluation.logs.log_path`)
+        ``<log_dir>/<scene>__<episode_id>.json.gz`` (:func:`t2nav.evaluation.runs.logs.log_path`)
     perception : str, ``"oracle"`` or ``"learned"``, recorded in each line; the agent's log
-        must say the same (:func:`t2nav.evaluation.episode_run.run_one` checks)
+        must say the same (:func:`t2nav.evaluation.runs.episode.run_one` checks)
 
     Introduced in notebook 06.
     """

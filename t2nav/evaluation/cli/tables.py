@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from t2nav.core.paths import DATA_DIR
-from t2nav.evaluation.tables import write_tables
+from t2nav.evaluation.reporting.paper_tables import write_tables
 
 
 def main(argv: list[str]) -> int:

@@ -4,15 +4,15 @@
   and the kit's own runs of the baseline and full T²-Nav on its dataset, one pair of rows
   per perception.
 - **Table II** lists the four configurations (baseline, +TeRM, +TSLC, full): the paper's
-  numbers (rows mapped as explained in :mod:`t2nav.evaluation.cited`) beside the kit's under
+  numbers (rows mapped as explained in :mod:`t2nav.evaluation.reporting.cited`) beside the kit's under
   both perceptions side by side (learned, then oracle), with N, 95% percentile-bootstrap
   intervals for SR and SPL at 1.0 m and the kit's paired difference to its own baseline
   under the same perception.
 - Stop kinds, the 0.1 m metrics and loop-detection precision / recall per configuration are
-  :mod:`t2nav.evaluation.counts`; where each module helps is
-  :mod:`t2nav.evaluation.module_effects`.
+  :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
+  :mod:`t2nav.evaluation.reporting.module_effects`.
 
-Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs`).
+Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
 left out, never filled in. :func:`write_tables` also writes ``params.json`` (dataset,
 resamples, seed), from which ``t2nav provenance check`` regenerates the tables byte for byte.
@@ -23,22 +23,23 @@ Introduced in notebook 06.
 from __future__ import annotations
 
 import json
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from t2nav.evaluation.cited import (
+from t2nav.evaluation.reporting.cited import (
     TABLE1_CITED,
     TABLE1_CITED_NOTE,
     TABLE2_LABEL_NOTE,
     TABLE2_PAPER,
 )
-from t2nav.evaluation.counts import stops_and_loops
-from t2nav.evaluation.module_effects import module_effects
-from t2nav.evaluation.results import line_key
-from t2nav.evaluation.runs import CONFIGS, by_perception, load_perceptions, load_runs
-from t2nav.evaluation.stats import paired_difference, summarize
-from t2nav.evaluation.tabular import Table
+from t2nav.evaluation.reporting.module_effects import module_effects
+from t2nav.evaluation.reporting.stats import paired_difference, summarize
+from t2nav.evaluation.reporting.stops_loops import stops_and_loops
+from t2nav.evaluation.reporting.table_format import Table
+from t2nav.evaluation.runs.folders import CONFIGS, by_perception, load_perceptions, load_runs
+from t2nav.evaluation.runs.lines import line_key
 
 __all__ = ["CONFIGS", "load_runs", "module_effects", "table_one", "table_two", "write_tables"]
 
@@ -70,7 +71,7 @@ def table_one(
 
     Parameters
     ----------
-    runs : {perception: {config: result lines}} (:func:`~t2nav.evaluation.runs.load_perceptions`)
+    runs : {perception: {config: result lines}} (:func:`~t2nav.evaluation.runs.folders.load_perceptions`)
         or one run's {config: result lines}
     dataset : str, how to name the kit's dataset in the source column
 
@@ -234,3 +235,26 @@ def write_tables(
     path.write_text(json.dumps(params, sort_keys=True) + "\n", encoding="utf-8")
     written.append(path)
     return written
+
+
+def check_tables(run_dir: str | Path) -> list[str]:
+    """Problems where ``<run_dir>/tables`` does not regenerate byte for byte.
+
+    Introduced in notebook 06.
+    """
+    shipped = Path(run_dir) / "tables"
+    params_path = shipped / PARAMS_FILE
+    if not params_path.is_file():
+        return [f"{params_path}: missing (the tables' arguments), cannot regenerate"]
+    params: dict[str, Any] = json.loads(params_path.read_text(encoding="utf-8"))
+    with tempfile.TemporaryDirectory() as tmp:
+        write_tables(run_dir, tmp, params["dataset"], params["n_resamples"], params["seed"],
+                     params.get("perceptions"))  # fmt: skip
+        fresh = {p.name: p.read_bytes() for p in Path(tmp).iterdir()}
+    old = {p.name: p.read_bytes() for p in shipped.iterdir() if p.is_file()}
+    problems = [f"{shipped / n}: not regenerated from the lines"
+                for n in sorted(set(old) - set(fresh))]  # fmt: skip
+    problems += [f"{shipped / n}: missing" for n in sorted(set(fresh) - set(old))]
+    problems += [f"{shipped / n}: differs from the table regenerated from the lines"
+                 for n in sorted(set(old) & set(fresh)) if old[n] != fresh[n]]  # fmt: skip
+    return problems

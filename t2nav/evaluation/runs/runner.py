@@ -2,7 +2,7 @@
 
 :func:`evaluate` drives episodes through ``episode_fn(world, episode, agent, seed)``
 (default :func:`t2nav.agent.episode.run_episode`) and appends one result line per episode
-(:mod:`t2nav.evaluation.results`, :mod:`t2nav.evaluation.result_files`). Design choices:
+(:mod:`t2nav.evaluation.runs.lines`, :mod:`t2nav.evaluation.runs.files`). Design choices:
 
 - **Unit of work = one episode.** Each episode gets a fresh agent from ``agent_factory``; the
   world (and its renderer) is built once per worker process (or Dask worker thread) and reused,
@@ -10,11 +10,11 @@
   not depend on which worker ran it or what it ran before.
 - **Seeds.** Every episode runs with the job's ``seed`` (the same seed ``t2nav run`` would
   use on that episode alone), recorded in the line.
-- **One episode, one line**: :func:`t2nav.evaluation.episode_run.run_one` (metrics from the
-  world, optional logs); the job is an :class:`~t2nav.evaluation.job.EvalJob`, its default
-  factories are in :mod:`t2nav.evaluation.factories`.
+- **One episode, one line**: :func:`t2nav.evaluation.runs.episode.run_one` (metrics from the
+  world, optional logs); the job is an :class:`~t2nav.evaluation.runs.job.EvalJob`, its default
+  factories are in :mod:`t2nav.evaluation.runs.worlds`.
 - **Provenance**: the kit's git commit and whether its tree was clean are read once, when
-  :func:`evaluate` starts (:func:`t2nav.evaluation.gitinfo.run_provenance`, the result
+  :func:`evaluate` starts (:func:`t2nav.evaluation.runs.gitinfo.run_provenance`, the result
   file's folder excluded), and written into every line of the run.
 - **Local parallelism** uses ``multiprocessing`` with the ``spawn`` start method (portable,
   and no renderer or torch state is inherited by a fork); results arrive unordered and are
@@ -40,12 +40,12 @@ from typing import Any
 from tqdm.auto import tqdm
 
 from t2nav.core.jsonio import to_jsonable
-from t2nav.evaluation import results as R
-from t2nav.evaluation.episode_data import episode_key
-from t2nav.evaluation.episode_run import run_one
-from t2nav.evaluation.gitinfo import run_provenance
-from t2nav.evaluation.job import EvalJob
-from t2nav.evaluation.result_files import ResultWriter, finalize, read_results
+from t2nav.evaluation.runs import lines as R
+from t2nav.evaluation.runs.episode import run_one
+from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.files import ResultWriter, finalize, read_results
+from t2nav.evaluation.runs.gitinfo import run_provenance
+from t2nav.evaluation.runs.job import EvalJob
 
 # --------------------------------------------------------------------------- worker state
 
@@ -161,10 +161,10 @@ def evaluate(
         a new local cluster of ``workers`` single-threaded worker processes
     distractors : {episode key: number of other same-category objects in the scene}
     data_hashes : {episode key: hash of the episode's data}
-        (:func:`t2nav.evaluation.episode_data.data_hashes`); a finished
+        (:func:`t2nav.evaluation.runs.episode_data.data_hashes`); a finished
         line whose hash differs is refused
     progress : bool, show a tqdm bar with ETA on stderr
-    provenance : :class:`t2nav.evaluation.gitinfo.RunProvenance` recorded in the new lines
+    provenance : :class:`t2nav.evaluation.runs.gitinfo.RunProvenance` recorded in the new lines
         (default: read now, changes under ``out_path``'s folder not counted as dirt)
 
     Raises

@@ -6,14 +6,14 @@
 - **Figure 7 (trajectories)**: both trajectories overlaid on one map per episode.
 - **Summary**: SR and SPL per configuration with bootstrap intervals (:func:`plot_summary`).
 
-The episode animation is in :mod:`t2nav.evaluation.animation`.
+The episode animation is in :mod:`t2nav.evaluation.reporting.animation`.
 
 Episode selection is a stated rule, not a hand pick: among the episodes both configurations
 ran, the ones with the largest absolute difference in path length (ties by key), so cases
 where T²-Nav does worse are shown as readily as cases where it does better.
 
 Trajectories and frontier goals come from the per-episode records the runner writes with
-``log_dir`` (:func:`t2nav.evaluation.logs.read_log`): ``record.positions`` (world metres) and
+``log_dir`` (:func:`t2nav.evaluation.runs.logs.read_log`): ``record.positions`` (world metres) and
 ``record.agent.frontier_goals()``, which the agent logs in the episode frame (x along the start
 heading, y to the left, metres) and :func:`t2nav.core.frames.episode_to_world` maps to world x-z.
 
@@ -30,11 +30,11 @@ import numpy as np
 
 from t2nav.core.frames import episode_to_world
 from t2nav.core.record import EpisodeRecord
-from t2nav.evaluation.episode_data import episode_key
-from t2nav.evaluation.logs import log_path, read_log
-from t2nav.evaluation.result_files import read_results
-from t2nav.evaluation.results import line_key
-from t2nav.evaluation.stats import METRICS, summarize
+from t2nav.evaluation.reporting.stats import METRICS, summarize
+from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.files import read_results
+from t2nav.evaluation.runs.lines import line_key
+from t2nav.evaluation.runs.logs import log_path, read_log
 from t2nav.worlds.topdown import plot_topdown
 
 COLORS = {"baseline": "tab:orange", "full": "tab:blue", "term": "tab:green", "tslc": "tab:purple"}
@@ -181,7 +181,7 @@ def plot_summary(runs: dict[str, list], ax=None, n_resamples: int = 10_000, seed
 
     Parameters
     ----------
-    runs : {config: result lines}, from :func:`t2nav.evaluation.tables.load_runs`
+    runs : {config: result lines}, from :func:`t2nav.evaluation.reporting.paper_tables.load_runs`
 
     Returns
     -------

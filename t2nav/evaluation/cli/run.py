@@ -7,7 +7,7 @@ Example::
 The file is the episode's :class:`~t2nav.core.record.EpisodeRecord` in its JSON form
 (:meth:`~t2nav.core.record.EpisodeRecord.to_dict`: actions, world positions with the start
 first, timings and the agent's per-step log; ``EpisodeRecord.from_dict`` reads it back) plus
-``metrics`` (:func:`t2nav.evaluation.metrics.record_metrics`, at 1.0 m and 0.1 m), ``split``,
+``metrics`` (:func:`t2nav.evaluation.metrics.episode.record_metrics`, at 1.0 m and 0.1 m), ``split``,
 ``config`` and ``scene_id``.
 
 Introduced in notebook 05.
@@ -25,7 +25,7 @@ from t2nav.agent.agent import T2NavAgent
 from t2nav.agent.config import AgentConfig
 from t2nav.agent.episode import run_episode
 from t2nav.core.jsonio import to_jsonable
-from t2nav.evaluation.metrics import record_metrics
+from t2nav.evaluation.metrics.episode import record_metrics
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.episodes import load_split
 from t2nav.worlds.minihouse import MiniHouseWorld

@@ -14,8 +14,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from t2nav.evaluation.job import PERCEPTIONS
-from t2nav.evaluation.result_files import read_results
+from t2nav.evaluation.runs.files import read_results
+from t2nav.evaluation.runs.job import PERCEPTIONS
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 
