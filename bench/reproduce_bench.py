@@ -27,6 +27,7 @@ def measure(perception: str, split: str, n: int, max_steps: int | None) -> dict:
     """Seconds and steps of the first ``n`` episodes of ``split``, all four configurations."""
     from t2nav.evaluation.runs import datasets
     from t2nav.evaluation.runs.gitinfo import RunProvenance
+    from t2nav.evaluation.runs.job import build_job
     from t2nav.evaluation.runs.runner import evaluate
 
     dataset = datasets.load_dataset("embedded", split)
@@ -35,7 +36,7 @@ def measure(perception: str, split: str, n: int, max_steps: int | None) -> dict:
     out = {"seconds": 0.0, "steps": 0, "episodes": 0, "split_size": len(dataset.episodes)}
     with tempfile.TemporaryDirectory() as tmp:
         for cfg in CONFIGS:
-            job = datasets.build_job(cfg, "embedded", split, 0, overrides, perception=perception)
+            job = build_job(cfg, "embedded", split, 0, overrides, perception=perception)
             t0 = time.perf_counter()
             lines = evaluate(job, eps, Path(tmp) / f"{cfg}.jsonl", progress=False,
                              provenance=RunProvenance(None, None))  # fmt: skip

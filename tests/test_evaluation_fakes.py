@@ -54,8 +54,15 @@ def fake_episodes(n: int = 6, seed: int = 0) -> list[FakeEpisode]:
 class FakeWorld:
     """An empty room: forward 0.25 m, turns 30 deg, geodesic = Euclidean distance in x-z."""
 
-    def __init__(self, world_config=None, step_sleep_s: float = 0.0, max_steps: int = 200):
+    def __init__(
+        self,
+        world_config=None,
+        step_sleep_s: float = 0.0,
+        max_steps: int = 200,
+        render_ids: bool = True,
+    ):
         self.config = world_config
+        self.render_ids = bool(render_ids)
         self.step_sleep_s = float(step_sleep_s)
         self.max_steps = int(max_steps)
         self.closed = False
@@ -68,11 +75,12 @@ class FakeWorld:
         g = self._goal - self._xz0
         goal_ep = [c * g[0] + s * g[1], -s * g[0] + c * g[1]]
         zeros = np.zeros((4, 4), np.float32)
-        goal = GoalImage(self._img, zeros, zeros.astype(np.int32), 79.0)
+        ids = zeros.astype(np.int32) if self.render_ids else None
+        goal = GoalImage(self._img, zeros, ids, 79.0)
         return Observation(
             self._img,
             zeros,
-            zeros.astype(np.int32),
+            ids,
             pose,
             goal,
             collided=False,
@@ -232,10 +240,11 @@ def test_scripted_agent_reaches_goal_mostly():
     assert min(dists) < 0.2 and max(dists) < 1.0
 
 
-def toy_world(world_config, **kwargs):
+def toy_world(world_config, render_ids: bool = True):
     """World factory: the agent package's two-room ray-cast test world (not a benchmark)."""
     from t2nav.worlds.toyworld import two_room_world
 
+    assert render_ids, "the toy world always renders its id pass: oracle perception only"
     return two_room_world(world_config)[0]
 
 

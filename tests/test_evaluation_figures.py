@@ -23,7 +23,7 @@ from t2nav.evaluation.reporting.animation import write_gif  # noqa: E402
 from t2nav.evaluation.reporting.figures import comparison_figures, pick_episodes, plot_summary  # noqa: E402
 from t2nav.evaluation.runs import files as RF  # noqa: E402
 from t2nav.evaluation.runs import lines as R  # noqa: E402
-from t2nav.evaluation.runs.episode_data import episode_key  # noqa: E402
+from t2nav.evaluation.runs.datasets import episode_key  # noqa: E402
 from t2nav.evaluation.runs.logs import log_path, read_log, write_log  # noqa: E402
 
 

@@ -16,7 +16,7 @@ from t2nav.evaluation.cli.provenance import check_run
 from t2nav.evaluation.reporting.paper_tables import write_tables
 from t2nav.evaluation.runs import files as RF
 from t2nav.evaluation.runs import lines as R
-from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor, run_provenance
 from t2nav.evaluation.runs.provenance import strata, stratified_sample
 from t2nav.evaluation.runs.runner import evaluate

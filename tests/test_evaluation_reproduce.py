@@ -1,28 +1,21 @@
 """``t2nav reproduce --fast`` end to end on a few episodes of the ci split (real world + agent).
 
 The oracle run uses the kit as it is. The learned path runs with the kit's detector when its
-weights, ``AgentConfig.perception`` and a world without id pass all exist here; otherwise it
-runs with a stand-in detector on RGB (:class:`SaturationDetector`, test scaffolding, not a
-result) in a world that renders no ids, so that the perception axis, the output layout and
-the tables are tested whatever has landed.
+weights are here; the stand-in test runs a detector on RGB (:class:`SaturationDetector`, test
+scaffolding, not a result) in the world the job builds for learned perception (no id pass), so
+that the perception axis, the output layout and the tables are tested without the weights.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import importlib.util
-import sys
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from t2nav.evaluation.runs import files as RF
 from t2nav.evaluation.runs import lines as R
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_agent_verification import NoIdWorld  # noqa: E402
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 
@@ -90,59 +83,34 @@ class SaturationDetector:
 
 
 def fake_learned_agent(agent_config, world_config):
-    """The real T2NavAgent with :class:`SaturationDetector`, logging learned perception."""
+    """The real T2NavAgent with :class:`SaturationDetector` (its config says learned)."""
     from t2nav.agent.agent import T2NavAgent
 
-    class _Agent(T2NavAgent):
-        def episode_log(self):
-            log = super().episode_log()
-            log.perception = "learned"
-            return log
-
-    return _Agent(agent_config, world_config, detector=SaturationDetector())
-
-
-def no_id_world(world_config, **kwargs):
-    from t2nav.evaluation.runs.worlds import minihouse_world
-
-    return NoIdWorld(minihouse_world(world_config, **kwargs))
+    assert agent_config.perception == "learned"
+    return T2NavAgent(agent_config, world_config, detector=SaturationDetector())
 
 
 def _learned_is_available() -> bool:
-    from t2nav.agent.config import AgentConfig
-    from t2nav.evaluation.runs.worlds import accepts_render_ids
     from t2nav.perception.learned.detector import DEFAULT_WEIGHTS
-    from t2nav.worlds.minihouse import MiniHouseWorld
 
-    has_axis = "perception" in {f.name for f in dataclasses.fields(AgentConfig)}
-    return has_axis and accepts_render_ids(MiniHouseWorld) and DEFAULT_WEIGHTS.is_file()
+    return DEFAULT_WEIGHTS.is_file()
 
 
 @pytest.mark.slow
 def test_reproduce_fast_learned_path_with_a_stand_in_detector(tmp_path, capsys, monkeypatch):
     _needs_sim()
     from t2nav.evaluation.cli import reproduce as cli_reproduce
-    from t2nav.evaluation.runs.worlds import accepts_render_ids, minihouse_world
-    from t2nav.worlds.minihouse import MiniHouseWorld
 
-    real_build = cli_reproduce.datasets.build_job
+    real_build = cli_reproduce.build_job
 
     def build(config, *args, perception=None, **kwargs):
-        job = real_build(config, *args, perception="oracle", **kwargs)
+        job = real_build(config, *args, perception=perception, **kwargs)
+        assert job.render_ids == (perception == "oracle")  # the world follows the perception
         if perception != "learned":
             return job
-        agent_config = job.agent_config
-        if hasattr(agent_config, "perception"):
-            agent_config = replace(agent_config, perception="learned")
-        if accepts_render_ids(MiniHouseWorld):
-            world = (minihouse_world, {**job.world_kwargs, "render_ids": False})
-        else:
-            world = (no_id_world, job.world_kwargs)
-        return replace(job, agent_config=agent_config, perception="learned",
-                       world_factory=world[0], world_kwargs=world[1],
-                       agent_factory=fake_learned_agent)  # fmt: skip
+        return replace(job, agent_factory=fake_learned_agent)
 
-    monkeypatch.setattr(cli_reproduce.jobs, "build_job", build)
+    monkeypatch.setattr(cli_reproduce, "build_job", build)
     rc = cli_reproduce.main(["--fast", "--limit", "1", "--workers", "1", "--out", str(tmp_path),
                              "--no-progress", "--figure-episodes", "1", "--resamples", "100",
                              "--perception", "both", "--max-steps", "80"])  # fmt: skip
@@ -158,10 +126,7 @@ def test_reproduce_fast_learned_path_with_a_stand_in_detector(tmp_path, capsys, 
 def test_reproduce_fast_with_the_kits_learned_detector(tmp_path, capsys):
     _needs_sim()
     if not _learned_is_available():
-        pytest.skip(
-            "learned perception needs AgentConfig.perception, MiniHouseWorld(render_ids="
-            "False) and the shipped detector weights: not all are in this build"
-        )
+        pytest.skip("learned perception needs the shipped detector weights")
     from t2nav.evaluation.cli.reproduce import main
 
     rc = main(

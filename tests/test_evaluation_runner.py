@@ -201,7 +201,7 @@ def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
 
 
 def test_lines_from_changed_episode_data_are_refused(tmp_path):
-    from t2nav.evaluation.runs.episode_data import data_hashes, episode_key
+    from t2nav.evaluation.runs.datasets import data_hashes, episode_key
 
     class _DS:
         def __init__(self, eps):
@@ -274,21 +274,30 @@ def test_other_perception_in_file_is_refused(tmp_path):
     out = tmp_path / "r.jsonl"
     evaluate(fake_job(), eps, out, progress=False)
     job = fake_job()
-    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"),
-                      perception="learned")  # fmt: skip
+    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    assert learned.perception == "learned" and not learned.render_ids  # one home: the agent's
+    assert job.perception == "oracle" and job.render_ids
     assert learned.config_hash != fake_job().config_hash
     with pytest.raises(ValueError, match="configuration hash|perception"):
         evaluate(learned, eps, out, progress=False)
     with pytest.raises(ValueError, match="perception must be one of"):
-        replace(fake_job(), perception="sonar")
-    with pytest.raises(ValueError, match="agent configuration says 'oracle'"):
-        replace(fake_job(), perception="learned")
+        replace(job, agent_config=replace(job.agent_config, perception="sonar"))
+    with pytest.raises(ValueError, match="'render_ids' follows from the agent's perception"):
+        replace(job, world_kwargs={"render_ids": False})
+
+
+def test_the_world_gets_the_id_pass_of_the_perception(tmp_path):
+    """The world factory receives ``render_ids`` derived from the agent's perception."""
+    job = fake_job()
+    assert job.make_world().render_ids is True
+    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    world = learned.make_world()
+    assert world.render_ids is False and world.reset(fake_episodes(1)[0]).instance_ids is None
 
 
 def test_a_job_whose_agent_ignores_the_perception_axis_fails(tmp_path):
     job = fake_job()
-    learned = replace(
-        job, agent_config=replace(job.agent_config, perception="learned"), perception="learned"
-    )  # fmt: skip; the scripted agent logs "oracle"
+    # the scripted agent logs "oracle" whatever its configuration says
+    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
     with pytest.raises(ValueError, match="agent's log says 'oracle'"):
         evaluate(learned, fake_episodes(1), tmp_path / "r.jsonl", progress=False)

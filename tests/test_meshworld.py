@@ -135,15 +135,17 @@ def test_evaluate_hm3d_world_mesh_on_exported_files(exported, tmp_path, capsys):
     import json
 
     from t2nav.evaluation.cli.evaluate import main as evaluate_main
-    from t2nav.evaluation.runs import datasets
+    from t2nav.evaluation.runs.job import build_job
     from t2nav.worlds.config import UNIGOAL
 
     root, scenes = str(exported / "instance_imagenav"), str(exported)
-    job = datasets.build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes, world="mesh")
+    job = build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes, world="mesh")
     assert job.world_config == UNIGOAL and job.split == "hm3d-mesh/ci"  # reproduce's profile
-    hab = datasets.build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes,
-                         world="mesh", profile="habitat")  # fmt: skip
-    assert hab.world_config.agent_radius_m == 0.18 and hab.agent_config.inflate_m >= 0.18
+    kw = {"episodes_root": root, "scenes_dir": scenes, "world": "mesh", "profile": "habitat"}
+    with pytest.raises(ValueError, match="--set inflate_m=0.18"):  # the planner's own rule
+        build_job("full", "hm3d", "ci", **kw)
+    hab = build_job("full", "hm3d", "ci", agent_overrides={"inflate_m": "0.18"}, **kw)
+    assert hab.world_config.agent_radius_m == 0.18 and hab.agent_config.inflate_m == 0.18
     out = tmp_path / "mesh.jsonl"
     args = ["--dataset", "hm3d", "--world", "mesh", "--profile", "embedded", "--split", "ci",
             "--config", "baseline", "--limit", "2", "--max-steps", "30", "--episodes-root", root,

@@ -13,6 +13,7 @@ Introduced in notebook 05.
 from __future__ import annotations
 
 from t2nav.core.contracts import Action, GoalImage, Observation, World
+from t2nav.worlds import components  # noqa: F401  (registers the worlds by name)
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.habitat import HabitatWorld
 from t2nav.worlds.minihouse import MiniHouseWorld

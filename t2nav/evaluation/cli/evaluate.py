@@ -11,6 +11,8 @@ Example::
 result file is ``results/<dataset>_<split>/<perception>/<config>.jsonl``. Rerunning the same
 command skips finished episodes; a killed run loses only the episodes in flight.
 ``--backend dask --scheduler tcp://host:8786`` runs on an existing Dask cluster.
+``--set key.path=value`` (repeatable) overrides a field of the agent configuration; the
+resolved configuration is written beside the result file as ``<config>.config.yaml``.
 
 Introduced in notebook 06.
 """
@@ -20,10 +22,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from t2nav.agent.config import ABLATIONS
+from t2nav.agent.config import ABLATIONS, PERCEPTIONS
+from t2nav.core.overrides import parse_assignments
 from t2nav.core.paths import RESULTS_DIR
 from t2nav.evaluation.runs import datasets
-from t2nav.evaluation.runs.job import PERCEPTIONS
+from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.runner import evaluate
 
 
@@ -57,6 +60,29 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--limit", type=int, default=None, help="only the first N episodes")
     p.add_argument("--max-steps", type=int, default=None, help="override WorldConfig.max_steps")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_set_argument(p)
+
+
+def add_set_argument(p: argparse.ArgumentParser) -> None:
+    """``--set key.path=value`` (repeatable): dotted overrides of the agent configuration.
+
+    Introduced in notebook 06.
+    """
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a field of the agent configuration, e.g. --set verify_score=0.7 "
+        "(repeatable; parsed by the field's type; the run folder's <config>.config.yaml "
+        "holds the resolved result)",
+    )
+
+
+def agent_overrides(args) -> dict[str, str]:
+    """``{dotted key: value text}`` of the ``--set`` options. Introduced in notebook 06."""
+    return parse_assignments(args.overrides)
 
 
 def world_choice(args) -> tuple[str, str]:
@@ -98,12 +124,13 @@ def main(argv: list[str]) -> int:
     args = p.parse_args(argv)
     try:
         world, profile = world_choice(args)
-        job = datasets.build_job(
+        job = build_job(
             args.config,
             args.dataset,
             args.split,
             args.seed,
             world_overrides={"max_steps": args.max_steps} if args.max_steps else None,
+            agent_overrides=agent_overrides(args),
             episodes_root=args.episodes_root,
             scenes_dir=args.scenes_dir,
             log_dir=args.log_dir,

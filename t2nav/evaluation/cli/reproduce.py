@@ -37,17 +37,22 @@ import sys
 import time
 from pathlib import Path
 
-from t2nav.agent.config import ABLATIONS
+from t2nav.agent.config import ABLATIONS, PERCEPTIONS
 from t2nav.core.paths import DATA_DIR, RESULTS_DIR
-from t2nav.evaluation.cli.evaluate import add_run_arguments, episodes_of, world_choice
+from t2nav.evaluation.cli.evaluate import (
+    add_run_arguments,
+    agent_overrides,
+    episodes_of,
+    world_choice,
+)
 from t2nav.evaluation.reporting.animation import episode_gif
 from t2nav.evaluation.reporting.figures import comparison_figures, pick_episodes
 from t2nav.evaluation.reporting.paper_tables import write_tables
 from t2nav.evaluation.runs import datasets
-from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.files import read_results
 from t2nav.evaluation.runs.gitinfo import RunProvenance, run_provenance
-from t2nav.evaluation.runs.job import PERCEPTIONS
+from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.runner import evaluate
 from t2nav.worlds.episodes import scene_basename
 from t2nav.worlds.scene import SceneSpec
@@ -83,9 +88,17 @@ def _figures(args, run_dir: Path, dataset, out_dir: Path, perception: str) -> li
     full = read_results(run_dir / "full.jsonl")
     key = pick_episodes(full, base, 1)[0]
     episode = {episode_key(e): e for e in dataset.episodes}[key]
-    job = datasets.build_job("full", args.dataset, _split(args), args.seed, _world_overrides(args),
-                         scenes_dir=args.scenes_dir, perception=perception)  # fmt: skip
-    world = job.world_factory(job.world_config, **job.world_kwargs)
+    job = build_job(
+        "full",
+        args.dataset,
+        _split(args),
+        args.seed,
+        _world_overrides(args),
+        agent_overrides(args),
+        scenes_dir=args.scenes_dir,
+        perception=perception,
+    )
+    world = job.make_world()
     try:
         agent = job.agent_factory(job.agent_config, job.world_config)
         path = out_dir / f"episode_{key.replace('/', '__')}_full.gif"
@@ -111,7 +124,7 @@ def perceptions_of(choice: str) -> tuple[str, ...]:
     if choice == "both":
         return ("learned", "oracle")
     if choice not in PERCEPTIONS:
-        raise ValueError(f"--perception must be oracle, learned or both, got {choice!r}")
+        raise ValueError(f"--perception must be one of {PERCEPTIONS} or both, got {choice!r}")
     return (choice,)
 
 
@@ -159,7 +172,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--no-figures", action="store_true")
     p.add_argument("--figure-episodes", type=int, default=3)
     p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
-    p.add_argument("--perception", choices=("learned", "oracle", "both"), default="learned",
+    p.add_argument("--perception", choices=(*PERCEPTIONS, "both"), default="learned",
                    help="learned (default), oracle, or both (learned, then oracle)")  # fmt: skip
     add_run_arguments(p)
     args = p.parse_args(argv)
@@ -184,8 +197,9 @@ def main(argv: list[str]) -> int:
         for perception in perceptions:
             p_dir = run_dir / perception
             for cfg in args.configs:
-                job = datasets.build_job(
+                job = build_job(
                     cfg, args.dataset, split, args.seed, _world_overrides(args),
+                    agent_overrides(args),
                     episodes_root=args.episodes_root, scenes_dir=args.scenes_dir,
                     log_dir=str(p_dir / "logs" / cfg) if cfg in LOGGED else None,
                     world=world, profile=profile, perception=perception,

@@ -7,8 +7,8 @@ Example::
 The file is the episode's :class:`~t2nav.core.record.EpisodeRecord` in its JSON form
 (:meth:`~t2nav.core.record.EpisodeRecord.to_dict`: actions, world positions with the start
 first, timings and the agent's per-step log; ``EpisodeRecord.from_dict`` reads it back) plus
-``metrics`` (:func:`t2nav.evaluation.metrics.episode.record_metrics`, at 1.0 m and 0.1 m), ``split``,
-``config`` and ``scene_id``.
+``metrics`` (:func:`t2nav.evaluation.metrics.episode.record_metrics`, at 1.0 m and 0.1 m),
+``split``, ``config`` and ``scene_id``.
 
 Introduced in notebook 05.
 """

@@ -18,6 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from t2nav.agent.config import PERCEPTIONS
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import write_tables
 
@@ -34,7 +35,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--dataset", default="embedded", help="dataset name printed in Table I")
     p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
     p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
-    p.add_argument("--perception", choices=("oracle", "learned", "both"), default="both",
+    p.add_argument("--perception", choices=(*PERCEPTIONS, "both"), default="both",
                    help="runs to tabulate (default both: those present)")  # fmt: skip
     p.add_argument("--print", action="store_true", help="also print the Markdown tables")
     args = p.parse_args(argv)

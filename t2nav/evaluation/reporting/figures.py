@@ -31,7 +31,7 @@ import numpy as np
 from t2nav.core.frames import episode_to_world
 from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.reporting.stats import METRICS, summarize
-from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.files import read_results
 from t2nav.evaluation.runs.lines import line_key
 from t2nav.evaluation.runs.logs import log_path, read_log

@@ -12,7 +12,8 @@ before looking at outcomes:
   not depend on what the module did.
 
 One block of rows per perception; a note gives TSLC's loop-detection precision and recall
-per configuration against the same ground truth (:func:`t2nav.evaluation.reporting.stops_loops.loop_scores`).
+per configuration against the same ground truth
+(:func:`t2nav.evaluation.reporting.stops_loops.loop_scores`).
 
 Introduced in notebook 06.
 """

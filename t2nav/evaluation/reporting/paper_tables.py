@@ -4,7 +4,8 @@
   and the kit's own runs of the baseline and full T²-Nav on its dataset, one pair of rows
   per perception.
 - **Table II** lists the four configurations (baseline, +TeRM, +TSLC, full): the paper's
-  numbers (rows mapped as explained in :mod:`t2nav.evaluation.reporting.cited`) beside the kit's under
+  numbers (rows mapped as explained in :mod:`t2nav.evaluation.reporting.cited`) beside the
+  kit's under
   both perceptions side by side (learned, then oracle), with N, 95% percentile-bootstrap
   intervals for SR and SPL at 1.0 m and the kit's paired difference to its own baseline
   under the same perception.
@@ -71,8 +72,9 @@ def table_one(
 
     Parameters
     ----------
-    runs : {perception: {config: result lines}} (:func:`~t2nav.evaluation.runs.folders.load_perceptions`)
-        or one run's {config: result lines}
+    runs : {perception: {config: result lines}}
+        (:func:`~t2nav.evaluation.runs.folders.load_perceptions`) or one run's
+        {config: result lines}
     dataset : str, how to name the kit's dataset in the source column
 
     Introduced in notebook 06.

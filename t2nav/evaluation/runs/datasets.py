@@ -1,4 +1,4 @@
-"""From command-line choices to an :class:`~t2nav.evaluation.runs.job.EvalJob` and its episodes.
+"""The episodes a run covers: the two datasets, episode keys, distractor counts, data hashes.
 
 Two datasets:
 
@@ -15,37 +15,27 @@ Two datasets:
 Result files default to ``results/<label>_<split>/<perception>/<config>.jsonl``, ``label`` =
 :func:`dataset_label` (``hm3d-mesh`` for MeshWorld runs, so they never mix with habitat's).
 
-**Perception** (``oracle`` or ``learned``, :data:`t2nav.evaluation.runs.job.PERCEPTIONS`) is an
-axis of the job: it goes into ``AgentConfig.perception`` (refused clearly for ``learned``
-when this build's AgentConfig has no such field) and, for ``learned``, the world is built
-with ``render_ids=False`` (:mod:`t2nav.evaluation.runs.worlds`).
+Per episode, beside its result line:
+
+- **Episode keys** are ``"<scene basename>/<episode id>"``: habitat's HM3D splits repeat
+  episode ids across scenes.
+- **Distractors**: other objects of the goal's category in the goal's house
+  (:func:`distractor_counts`), the subsets of the module-effects table.
+- **Data hashes** of episode, goal and house (:func:`data_hashes`), so that results computed
+  on since-regenerated data are refused on resume.
 
 Introduced in notebook 06.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import importlib.util
-from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
-from t2nav.agent.config import AgentConfig
-from t2nav.evaluation.runs.episode_data import data_hashes, distractor_counts
-from t2nav.evaluation.runs.job import PERCEPTIONS, EvalJob
-from t2nav.evaluation.runs.worlds import (
-    check_render_ids,
-    habitat_world,
-    mesh_world,
-    minihouse_world,
-    t2nav_agent,
-)
-from t2nav.worlds.config import WorldConfig
-from t2nav.worlds.episodes import load_split
-from t2nav.worlds.habitat import HabitatWorld, import_habitat_sim
-from t2nav.worlds.mesh import MeshWorld
-from t2nav.worlds.minihouse import MiniHouseWorld
+from t2nav.evaluation.runs.lines import config_hash
+from t2nav.worlds.episodes import load_split, scene_basename
+from t2nav.worlds.habitat import import_habitat_sim
 from t2nav.worlds.scene import load_scene
 
 DATASETS = ("embedded", "hm3d")
@@ -67,47 +57,6 @@ HM3D_HINT = (
     "download HM3D and the InstanceImageNav v3 episodes with habitat-lab's downloader and pass "
     "--episodes-root and --scenes-dir."
 )
-
-
-def habitat_dataset_world(
-    world_config, episodes_root: str, split: str, scenes_dir: str, render_ids: bool = True
-):
-    """World factory for HM3D: loads the split in the worker and builds a HabitatWorld.
-
-    Introduced in notebook 06.
-    """
-    dataset = load_split(episodes_root, split)
-    return habitat_world(world_config, dataset=dataset, scenes_dir=scenes_dir,
-                         render_ids=render_ids)  # fmt: skip
-
-
-def default_perception() -> str:
-    """``AgentConfig``'s default perception (``"oracle"`` when it has no such field).
-
-    Introduced in notebook 06.
-    """
-    return str(getattr(AgentConfig(), "perception", "oracle"))
-
-
-def agent_config_for(config: str, perception: str, overrides: dict[str, Any] | None = None):
-    """``AgentConfig.ablation(config, perception=perception, **overrides)``.
-
-    Raises
-    ------
-    ValueError
-        For an unknown perception, or ``learned`` when AgentConfig has no perception field.
-
-    Introduced in notebook 06.
-    """
-    if perception not in PERCEPTIONS:
-        raise ValueError(f"perception must be one of {PERCEPTIONS}, got {perception!r}")
-    overrides = dict(overrides or {})
-    if "perception" in {f.name for f in dataclasses.fields(AgentConfig)}:
-        overrides["perception"] = perception
-    elif perception != "oracle":
-        raise ValueError("this build's AgentConfig has no perception field: only oracle "
-                         "perception can run")  # fmt: skip
-    return AgentConfig.ablation(config, **overrides)
 
 
 def check_hm3d(
@@ -162,65 +111,6 @@ def dataset_label(dataset: str, world: str = "habitat") -> str:
     return "hm3d-mesh" if dataset == "hm3d" and world == "mesh" else dataset
 
 
-def build_job(
-    config: str,
-    dataset: str = "embedded",
-    split: str = "val",
-    seed: int = 0,
-    world_overrides: dict[str, Any] | None = None,
-    agent_overrides: dict[str, Any] | None = None,
-    episodes_root: str | None = None,
-    scenes_dir: str | None = None,
-    log_dir: str | None = None,
-    world: str = "habitat",
-    profile: str = HM3D_PROFILE,
-    perception: str | None = None,
-) -> EvalJob:
-    """The job for ablation ``config`` (baseline, term, tslc, full) on ``dataset``/``split``.
-
-    ``perception`` is ``"oracle"`` or ``"learned"`` (default :func:`default_perception`).
-
-    ``world_overrides`` / ``agent_overrides`` replace fields of the world profile
-    (embedded: ``WorldConfig()``; hm3d: ``WorldConfig.profile(profile)``) / of
-    :class:`~t2nav.agent.config.AgentConfig`. ``world`` ("habitat" or "mesh") picks the HM3D
-    world. With a profile whose agent radius exceeds the agent's planning margin
-    (``habitat``: 0.18 m against ``inflate_m`` 0.15 m) the margin is raised to the radius,
-    which the planner requires.
-
-    Introduced in notebook 06.
-    """
-    perception = perception or default_perception()
-    agent_config = agent_config_for(config, perception, agent_overrides)
-    base = WorldConfig() if dataset == "embedded" else WorldConfig.profile(profile)
-    world_config = replace(base, **(world_overrides or {}))
-    if world_config.agent_radius_m > agent_config.inflate_m:
-        agent_config = replace(agent_config, inflate_m=world_config.agent_radius_m)
-    if dataset == "embedded":
-        factory, cls = minihouse_world, MiniHouseWorld
-        kwargs = {k: v for k, v in (("scenes_dir", scenes_dir), ("episodes_root", episodes_root))
-                  if v}  # fmt: skip
-    elif dataset == "hm3d":
-        check_hm3d(episodes_root, split, scenes_dir, world)
-        factory = mesh_world if world == "mesh" else habitat_dataset_world
-        cls = MeshWorld if world == "mesh" else HabitatWorld
-        kwargs = {"episodes_root": str(episodes_root), "split": split, "scenes_dir": scenes_dir}
-    else:
-        raise ValueError(f"dataset must be one of {DATASETS}, got {dataset!r}")
-    kwargs.update(check_render_ids(cls, perception == "oracle"))
-    return EvalJob(
-        config=config,
-        agent_config=agent_config,
-        world_config=world_config,
-        split=f"{dataset_label(dataset, world)}/{split}",
-        seed=int(seed),
-        world_factory=factory,
-        world_kwargs=kwargs,
-        agent_factory=t2nav_agent,
-        log_dir=log_dir,
-        perception=perception,
-    )
-
-
 def default_out(
     results_dir: str | Path, dataset: str, split: str, config: str, perception: str = "oracle"
 ) -> Path:
@@ -246,3 +136,69 @@ def data_hashes_for(dataset_name: str, dataset, scenes_dir: str | None = None) -
     if dataset_name == "embedded":
         return data_hashes(dataset, lambda sid: load_scene(sid, scenes_dir))
     return data_hashes(dataset)
+
+
+def episode_key(episode) -> str:
+    """``"<scene basename>/<episode id>"``, the key of the episode's result line.
+
+    Introduced in notebook 06.
+    """
+    return f"{scene_basename(episode.scene_id)}/{episode.episode_id}"
+
+
+def distractor_counts(dataset, scene_spec_of: Callable[[str], Any] | None = None) -> dict:
+    """Other objects of the goal's category in the goal's house, per :func:`episode_key`.
+
+    With ``scene_spec_of(scene_id) -> SceneSpec`` (the embedded houses) every object of the
+    house counts; otherwise only the dataset's goals (keyed "<scene basename>_<object id>",
+    habitat's format) of that category do. The episode's own goal is not counted.
+
+    Introduced in notebook 06.
+    """
+    out = {}
+    if scene_spec_of is not None:
+        cache: dict[str, Any] = {}
+        for ep in dataset.episodes:
+            key = episode_key(ep)
+            scene = key.rsplit("/", 1)[0]
+            if scene not in cache:
+                cache[scene] = scene_spec_of(ep.scene_id)
+            same = [o for o in cache[scene].objects if o["category"] == ep.object_category]
+            out[key] = max(0, len(same) - 1)
+        return out
+    per_scene: dict[tuple[str, str], set] = {}
+    for key, goal in dataset.goals.items():
+        scene = key.rsplit("_", 1)[0]
+        per_scene.setdefault((scene, str(goal.object_category)), set()).add(goal.object_id)
+    for ep in dataset.episodes:
+        key = episode_key(ep)
+        n = len(per_scene.get((key.rsplit("/", 1)[0], str(ep.object_category)), ()))
+        out[key] = max(0, n - 1)
+    return out
+
+
+def data_hashes(dataset, scene_spec_of: Callable[[str], Any] | None = None) -> dict[str, str]:
+    """Hash (16 hex) of each episode, its goal and optionally its house spec, per episode key.
+
+    ``scene_spec_of(scene_id)`` returns the house spec (a dataclass or dict) for embedded
+    datasets; HM3D scenes are large binary assets and are identified by their path only.
+
+    Introduced in notebook 06.
+    """
+    out = {}
+    specs: dict[str, str] = {}
+    for ep in dataset.episodes:
+        key = episode_key(ep)
+        parts: list[Any] = [ep]
+        goal_of = getattr(dataset, "goal_of", None)
+        if goal_of is not None:
+            parts.append(goal_of(ep))
+        if scene_spec_of is not None:
+            scene = key.rsplit("/", 1)[0]
+            if scene not in specs:
+                spec = scene_spec_of(ep.scene_id)
+                spec = spec.to_dict() if hasattr(spec, "to_dict") else spec
+                specs[scene] = config_hash(spec)
+            parts.append(specs[scene])
+        out[key] = config_hash(*parts)
+    return out

@@ -1,9 +1,9 @@
 """One episode -> one result line: a fresh agent, the record, metrics from the world.
 
 - **Metrics** come from the world, not from the agent's log
-  (:func:`t2nav.evaluation.metrics.episode.record_metrics`): d0 is the world's geodesic distance from
-  the first recorded position, the final distance from the last one, path length sums the
-  recorded world positions, success needs STOP as the last action.
+  (:func:`t2nav.evaluation.metrics.episode.record_metrics`): d0 is the world's geodesic
+  distance from the first recorded position, the final distance from the last one, path
+  length sums the recorded world positions, success needs STOP as the last action.
 - The episode function returns a typed :class:`~t2nav.core.record.EpisodeRecord`; every
   field of the line is read from it by name (loop detections: ``agent.loop_detections``).
 - Floats are rounded to 6 decimals (micrometres); an unreachable distance (inf) is written
@@ -28,8 +28,7 @@ import numpy as np
 from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.metrics.episode import record_metrics
 from t2nav.evaluation.metrics.loops import loop_truth
-from t2nav.evaluation.runs.episode_data import episode_key
-from t2nav.evaluation.runs.job import EvalJob
+from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.lines import make_line, package_versions
 from t2nav.evaluation.runs.logs import write_log
 
@@ -66,24 +65,13 @@ def stop_kind(record: EpisodeRecord) -> str:
     return "verified" if accepted and not accepted[-1].final_guess else "final_guess"
 
 
-def run_one(
-    job: EvalJob,
-    world,
-    episode,
-    distractors: int = 0,
-    data_hash: str = "",
-    provenance: dict[str, Any] | None = None,
-) -> dict[str, Any]:
-    """Run ``episode`` with a fresh agent in ``world``; return its result line.
+def play(job, world, episode):
+    """Run ``episode`` with a fresh agent of ``job`` in ``world``.
 
-    Parameters
-    ----------
-    job : EvalJob
-    world : World, built by ``job.world_factory``
-    episode : an episode the world accepts
-    distractors : int, other same-category objects in the goal's house
-    data_hash : str, hash of the episode's data (:func:`~t2nav.evaluation.runs.episode_data.data_hashes`)
-    provenance : dict with ``git_commit`` and ``tree_clean`` (None: both None)
+    Returns
+    -------
+    (agent, record, wall_s): the agent after the episode, its
+    :class:`~t2nav.core.record.EpisodeRecord` and the episode's wall time in seconds.
 
     Raises
     ------
@@ -108,12 +96,40 @@ def run_one(
             f"the job runs perception {job.perception!r} but the agent's log says "
             f"{record.agent.perception!r}: its agent factory ignores the perception axis"
         )
+    return agent, record, wall
+
+
+def result_line(
+    job,
+    world,
+    episode,
+    record: EpisodeRecord,
+    wall_s: float,
+    distractors: int = 0,
+    data_hash: str = "",
+    provenance: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The result line of ``episode``'s ``record`` (metrics from ``world``).
+
+    Parameters
+    ----------
+    job : EvalJob
+    world : World the episode ran in (still on that episode)
+    episode : the episode
+    record : its EpisodeRecord; wall_s : its wall time, seconds
+    distractors : int, other same-category objects in the goal's house
+    data_hash : str, hash of the episode's data
+        (:func:`~t2nav.evaluation.runs.datasets.data_hashes`)
+    provenance : dict with ``git_commit`` and ``tree_clean`` (None: both None)
+
+    Introduced in notebook 06.
+    """
     key = episode_key(episode)
     m = record_metrics(world, record)
     loops = loop_truth(record.positions, [e.t for e in record.agent.loop_detections])
     provenance = provenance or {}
     info = getattr(episode, "info", None) or {}
-    line = make_line(
+    return make_line(
         episode_id=str(episode.episode_id),
         scene_id=key.rsplit("/", 1)[0],
         object_category=str(getattr(episode, "object_category", "")),
@@ -132,10 +148,30 @@ def run_one(
         data_hash=str(data_hash),
         git_commit=provenance.get("git_commit"),
         tree_clean=provenance.get("tree_clean"),
-        wall_time_s=round(wall, 3),
+        wall_time_s=round(wall_s, 3),
         versions=package_versions(),
         **{k: _round(v) for k, v in m.items()},
     )
+
+
+def run_one(
+    job,
+    world,
+    episode,
+    distractors: int = 0,
+    data_hash: str = "",
+    provenance: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Run ``episode`` with a fresh agent in ``world``; return its result line.
+
+    :func:`play`, then :func:`result_line`; with ``job.log_dir`` the slimmed record is written
+    too (:func:`t2nav.evaluation.runs.logs.write_log`). The job is an
+    :class:`~t2nav.evaluation.runs.job.EvalJob`, the world built by its ``make_world``.
+
+    Introduced in notebook 06.
+    """
+    _, record, wall = play(job, world, episode)
+    line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
     if job.log_dir:
-        write_log(job.log_dir, key, record)
+        write_log(job.log_dir, episode_key(episode), record)
     return line

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from t2nav.evaluation.runs.files import read_results
-from t2nav.evaluation.runs.job import PERCEPTIONS
+from t2nav.agent.config import PERCEPTIONS
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 

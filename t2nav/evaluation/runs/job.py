@@ -1,19 +1,49 @@
 """One configuration's evaluation job: what a worker needs to run its episodes.
 
+:class:`EvalJob` holds the agent and world configurations and the module-level factories;
+:func:`build_job` makes one from the command line's choices (dataset, split, world, profile,
+perception, ``--set`` overrides).
+
+**Perception** (``oracle`` or ``learned``, :data:`t2nav.agent.config.PERCEPTIONS`) lives in
+the agent configuration only (:data:`PERCEPTION_KEY`): the job reads it from there
+(:attr:`EvalJob.perception`) and derives the world's id pass from it
+(:attr:`EvalJob.render_ids`, passed to the world factory), so there is nothing to cross-check.
+
 Introduced in notebook 06.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+from t2nav.agent.config import AgentConfig
 from t2nav.agent.episode import run_episode
+from t2nav.core.overrides import apply_overrides
+from t2nav.evaluation.runs.datasets import (
+    DATASETS,
+    HM3D_PROFILE,
+    check_hm3d,
+    dataset_label,
+)
+from t2nav.evaluation.runs.episode import run_one
 from t2nav.evaluation.runs.lines import config_hash
-from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent
+from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent, world_factory
+from t2nav.worlds.config import WorldConfig
 
-#: The perception axis: the world's exact masks and labels, or the kit's learned detector.
-PERCEPTIONS = ("oracle", "learned")
+#: Dotted key of the perception choice in the agent configuration (``--set`` syntax).
+PERCEPTION_KEY = "perception"
+
+#: Dotted key of the agent's planning margin, which must cover the world's agent radius.
+INFLATE_KEY = "inflate_m"
+
+
+def config_value(config: Any, key: str) -> Any:
+    """The value at dotted ``key`` of a dataclass tree. Introduced in notebook 06."""
+    for part in key.split("."):
+        config = getattr(config, part)
+    return config
 
 
 @dataclass(frozen=True)
@@ -23,19 +53,22 @@ class EvalJob:
     Attributes
     ----------
     config : str, the configuration's name (baseline, term, tslc, full or any label)
-    agent_config : t2nav.agent.config.AgentConfig (or any dataclass the factory accepts)
+    agent_config : t2nav.agent.config.AgentConfig (or any dataclass the factory accepts with
+        a ``perception`` at :data:`PERCEPTION_KEY`)
     world_config : t2nav.worlds.config.WorldConfig
     split : str, recorded in each line
     seed : int
-    world_factory : callable ``(world_config, **world_kwargs) -> World``, module-level
-    world_kwargs : dict
+    world_factory : callable ``(world_config, render_ids=..., **world_kwargs) -> World``,
+        module-level (:mod:`t2nav.evaluation.runs.worlds`)
+    world_kwargs : dict, never ``render_ids`` (derived from the perception)
     agent_factory : callable ``(agent_config, world_config) -> Agent``, module-level
     episode_fn : callable ``(world, episode, agent, seed) -> EpisodeRecord``, module-level
         (default :func:`t2nav.agent.episode.run_episode`)
     log_dir : str or None; when set, each episode's record is written to
         ``<log_dir>/<scene>__<episode_id>.json.gz`` (:func:`t2nav.evaluation.runs.logs.log_path`)
-    perception : str, ``"oracle"`` or ``"learned"``, recorded in each line; the agent's log
-        must say the same (:func:`t2nav.evaluation.runs.episode.run_one` checks)
+    line_fn : callable ``(job, world, episode, distractors, data_hash, provenance) -> line``,
+        module-level (default :func:`t2nav.evaluation.runs.episode.run_one`; calibration adds
+        its replay data to the line)
 
     Introduced in notebook 06.
     """
@@ -50,21 +83,124 @@ class EvalJob:
     agent_factory: Callable[..., Any] = t2nav_agent
     episode_fn: Callable[..., Any] = run_episode
     log_dir: str | None = None
-    perception: str = "oracle"
+    line_fn: Callable[..., Any] = run_one
 
     def __post_init__(self) -> None:
-        if self.perception not in PERCEPTIONS:
-            raise ValueError(f"perception must be one of {PERCEPTIONS}, got {self.perception!r}")
-        own = getattr(self.agent_config, "perception", None)
-        if own is not None and own != self.perception:
-            raise ValueError(f"EvalJob.perception {self.perception!r} but the agent "
-                             f"configuration says {own!r}")  # fmt: skip
+        if "render_ids" in self.world_kwargs:
+            raise ValueError(
+                "EvalJob.world_kwargs: 'render_ids' follows from the agent's perception "
+                f"({self.perception!r}); do not set it"
+            )
+
+    @property
+    def perception(self) -> str:
+        """The agent configuration's perception (``"oracle"`` or ``"learned"``)."""
+        return str(config_value(self.agent_config, PERCEPTION_KEY))
+
+    @property
+    def render_ids(self) -> bool:
+        """Whether the world renders its id pass: only for the oracle."""
+        return self.perception == "oracle"
 
     @property
     def config_hash(self) -> str:
-        """Hash of the full agent + world configuration (and of the perception, when the
-        agent configuration does not carry it)."""
-        own = getattr(self.agent_config, "perception", None)
-        if own == self.perception or (own is None and self.perception == "oracle"):
-            return config_hash(self.agent_config, self.world_config)
-        return config_hash(self.agent_config, self.world_config, {"perception": self.perception})
+        """Hash of the full agent + world configuration (:func:`~.lines.config_hash`)."""
+        return config_hash(self.agent_config, self.world_config)
+
+    def make_world(self):
+        """A new world of this job (``world_factory`` with the derived ``render_ids``)."""
+        kwargs = self.world_kwargs
+        return self.world_factory(self.world_config, render_ids=self.render_ids, **kwargs)
+
+
+def agent_config_for(
+    config: str, perception: str | None = None, overrides: Mapping[str, Any] | None = None
+) -> AgentConfig:
+    """The ablation ``config`` with ``perception`` (None: AgentConfig's) and ``overrides``.
+
+    ``overrides`` are dotted keys (``--set``) applied after the ablation's switches
+    (:func:`t2nav.core.overrides.apply_overrides`: strings are parsed by the field's type).
+
+    Raises
+    ------
+    ValueError
+        Unknown ablation, perception or key, a bad value, or the perception set through
+        ``overrides`` as well (choose it with ``perception``).
+
+    Introduced in notebook 06.
+    """
+    overrides = dict(overrides or {})
+    if perception is not None:
+        if PERCEPTION_KEY in overrides:
+            raise ValueError(
+                f"--set {PERCEPTION_KEY}={overrides[PERCEPTION_KEY]!r}: choose the perception "
+                "with --perception"
+            )
+        overrides = {PERCEPTION_KEY: perception, **overrides}
+    return apply_overrides(AgentConfig.ablation(config), overrides)
+
+
+def build_job(
+    config: str,
+    dataset: str = "embedded",
+    split: str = "val",
+    seed: int = 0,
+    world_overrides: Mapping[str, Any] | None = None,
+    agent_overrides: Mapping[str, Any] | None = None,
+    episodes_root: str | None = None,
+    scenes_dir: str | None = None,
+    log_dir: str | None = None,
+    world: str = "habitat",
+    profile: str = HM3D_PROFILE,
+    perception: str | None = None,
+) -> EvalJob:
+    """The job for ablation ``config`` (baseline, term, tslc, full) on ``dataset``/``split``.
+
+    ``perception`` is ``"oracle"`` or ``"learned"`` (None: AgentConfig's default).
+    ``world_overrides`` / ``agent_overrides`` are dotted overrides of the world profile
+    (embedded: ``WorldConfig()``; hm3d: ``WorldConfig.profile(profile)``) / of the
+    :class:`~t2nav.agent.config.AgentConfig` (:func:`agent_config_for`). The world is the
+    registered ``"minihouse"`` for the embedded dataset and ``world`` (``"habitat"`` or
+    ``"mesh"``) for HM3D (:func:`t2nav.evaluation.runs.worlds.world_factory`).
+
+    Raises
+    ------
+    ValueError
+        Unknown dataset or world, missing HM3D data, a bad override, or an agent radius
+        above the agent's planning margin (``--profile habitat``: 0.18 m against
+        ``inflate_m`` 0.15 m), which the planner refuses: pass ``--set inflate_m=0.18``.
+
+    Introduced in notebook 06.
+    """
+    if dataset not in DATASETS:
+        raise ValueError(f"dataset must be one of {DATASETS}, got {dataset!r}")
+    agent_config = agent_config_for(config, perception, agent_overrides)
+    base = WorldConfig() if dataset == "embedded" else WorldConfig.profile(profile)
+    world_config = apply_overrides(base, dict(world_overrides or {}))
+    margin = config_value(agent_config, INFLATE_KEY)
+    if world_config.agent_radius_m > margin:
+        raise ValueError(
+            f"the world's agent_radius_m ({world_config.agent_radius_m}) exceeds the agent's "
+            f"{INFLATE_KEY} ({margin}), which the planner refuses; pass "
+            f"--set {INFLATE_KEY}={world_config.agent_radius_m}"
+        )
+    if dataset == "embedded":
+        name = "minihouse"
+        given = (("scenes_dir", scenes_dir), ("episodes_root", episodes_root))
+        kwargs = {k: v for k, v in given if v}
+    else:
+        check_hm3d(episodes_root, split, scenes_dir, world)
+        name = world
+        kwargs = {"episodes_root": str(episodes_root), "split": split, "scenes_dir": scenes_dir}
+    return EvalJob(
+        config=config,
+        agent_config=agent_config,
+        world_config=world_config,
+        split=f"{dataset_label(dataset, world)}/{split}",
+        seed=int(seed),
+        world_factory=world_factory(name),
+        world_kwargs=kwargs,
+        agent_factory=t2nav_agent,
+        log_dir=log_dir,
+    )
+

@@ -9,7 +9,9 @@ here, each for a reason:
   for the same seed and configuration whatever the number of workers;
   :func:`deterministic_view` is what tests and CI compare.
 - **Configuration hash.** SHA-256 of the canonical JSON (sorted keys) of the *full*
-  ``AgentConfig`` and ``WorldConfig`` dataclasses, first 16 hex digits. A resumed run refuses a
+  ``AgentConfig`` and ``WorldConfig`` dataclasses, first 16 hex digits (a config with a
+  ``canonical_view()`` method is hashed by that view). The run folder holds the same values
+  as YAML (:mod:`t2nav.evaluation.runs.resolved`). A resumed run refuses a
   file written with another hash instead of mixing two configurations in one table.
 - **Data hash.** Each line carries a hash of the episode, its goal and (embedded houses) the
   house spec it ran on, so results computed on since-regenerated data are refused on resume
@@ -96,9 +98,18 @@ VERSIONED_PACKAGES = (
 
 
 def _canonical(obj: Any) -> Any:
-    """Turn dataclasses, tuples and numpy scalars into plain JSON types."""
+    """Turn dataclasses, tuples and numpy scalars into plain JSON types.
+
+    A dataclass is ``{"__class__": its class name, field: value, ...}``; one with a
+    ``canonical_view()`` method contributes that method's dict instead of its fields (a config
+    whose fields were regrouped keeps the hash of its earlier, flat form that way).
+    """
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out = {"__class__": type(obj).__name__}
+        view = getattr(obj, "canonical_view", None)
+        if callable(view):
+            out.update(_canonical(dict(view())))
+            return out
         for f in dataclasses.fields(obj):
             out[f.name] = _canonical(getattr(obj, f.name))
         return out

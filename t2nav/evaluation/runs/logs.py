@@ -43,7 +43,7 @@ def slim_record(record: EpisodeRecord) -> EpisodeRecord:
 def log_path(log_dir: str | Path, key: str) -> Path:
     """File of the episode log with episode key ``key`` under ``log_dir``.
 
-    ``key`` is :func:`t2nav.evaluation.runs.episode_data.episode_key`'s ``"<scene>/<episode id>"``.
+    ``key`` is :func:`t2nav.evaluation.runs.datasets.episode_key`'s ``"<scene>/<episode id>"``.
 
     Introduced in notebook 06.
     """

@@ -29,7 +29,8 @@ from pathlib import Path
 import numpy as np
 
 from t2nav.evaluation.runs import datasets
-from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.datasets import episode_key
+from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor
 from t2nav.evaluation.runs.lines import deterministic_view, line_key
 from t2nav.evaluation.runs.runner import evaluate
@@ -161,7 +162,7 @@ def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None =
         missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
         if missing:
             raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
-        job = datasets.build_job(config, "embedded", split, int(lines[0]["seed"]),
+        job = build_job(config, "embedded", split, int(lines[0]["seed"]),
                              episodes_root=episodes_root, scenes_dir=scenes_dir,
                              perception=perception)  # fmt: skip
         with tempfile.TemporaryDirectory() as tmp:

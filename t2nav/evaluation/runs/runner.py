@@ -13,6 +13,8 @@
 - **One episode, one line**: :func:`t2nav.evaluation.runs.episode.run_one` (metrics from the
   world, optional logs); the job is an :class:`~t2nav.evaluation.runs.job.EvalJob`, its default
   factories are in :mod:`t2nav.evaluation.runs.worlds`.
+- **Resolved configuration**: ``<out>.config.yaml`` beside the result file
+  (:mod:`t2nav.evaluation.runs.resolved`), whose values hash to the lines' ``config_hash``.
 - **Provenance**: the kit's git commit and whether its tree was clean are read once, when
   :func:`evaluate` starts (:func:`t2nav.evaluation.runs.gitinfo.run_provenance`, the result
   file's folder excluded), and written into every line of the run.
@@ -41,11 +43,11 @@ from tqdm.auto import tqdm
 
 from t2nav.core.jsonio import to_jsonable
 from t2nav.evaluation.runs import lines as R
-from t2nav.evaluation.runs.episode import run_one
-from t2nav.evaluation.runs.episode_data import episode_key
+from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.files import ResultWriter, finalize, read_results
 from t2nav.evaluation.runs.gitinfo import run_provenance
 from t2nav.evaluation.runs.job import EvalJob
+from t2nav.evaluation.runs.resolved import write_resolved
 
 # --------------------------------------------------------------------------- worker state
 
@@ -57,13 +59,14 @@ def _world_for(job: EvalJob):
     key = (
         job.world_factory,
         json.dumps(to_jsonable(job.world_kwargs), sort_keys=True),
+        job.render_ids,
         R.config_hash(job.world_config),
     )
     if getattr(_STATE, "key", None) != key:
         old = getattr(_STATE, "world", None)
         if old is not None:
             old.close()
-        _STATE.world = job.world_factory(job.world_config, **job.world_kwargs)
+        _STATE.world = job.make_world()
         _STATE.key = key
     return _STATE.world
 
@@ -78,7 +81,7 @@ def _close_world() -> None:
 
 def _task(job: EvalJob, task: tuple) -> dict[str, Any]:
     _, episode, distractors, data_hash, provenance = task
-    return run_one(job, _world_for(job), episode, distractors, data_hash, provenance)
+    return job.line_fn(job, _world_for(job), episode, distractors, data_hash, provenance)
 
 
 _POOL_JOB: EvalJob | None = None
@@ -161,7 +164,7 @@ def evaluate(
         a new local cluster of ``workers`` single-threaded worker processes
     distractors : {episode key: number of other same-category objects in the scene}
     data_hashes : {episode key: hash of the episode's data}
-        (:func:`t2nav.evaluation.runs.episode_data.data_hashes`); a finished
+        (:func:`t2nav.evaluation.runs.datasets.data_hashes`); a finished
         line whose hash differs is refused
     progress : bool, show a tqdm bar with ETA on stderr
     provenance : :class:`t2nav.evaluation.runs.gitinfo.RunProvenance` recorded in the new lines
@@ -202,6 +205,7 @@ def evaluate(
             f"{out_path}: {len(stale)} finished episodes (e.g. {stale[0]}) were run on other "
             "episode or house data than the split now holds; delete the file to rerun"
         )
+    write_resolved(out_path, job)
     finished = {R.line_key(ln) for ln in done}
     distractors = distractors or {}
     prov = provenance if provenance is not None else run_provenance([out_path.parent])

@@ -1,80 +1,65 @@
-"""Default world and agent factories of :class:`~t2nav.evaluation.runs.job.EvalJob`.
+"""World and agent factories of :class:`~t2nav.evaluation.runs.job.EvalJob`, by world name.
 
-Module-level functions, so that ``spawn`` workers and Dask can pickle them by name. The
-worlds import their simulators (MiniWorld, habitat-sim) on construction, in the worker.
+Module-level functions, so that ``spawn`` workers and Dask can pickle them by name. Each
+world factory looks its World class up in the component registry
+(``t2nav.core.registry.lookup("world", name)``, registered by :mod:`t2nav.worlds.components`)
+and builds it the way its episodes need (:data:`WORLD_FACTORIES`); the worlds import their
+simulators (MiniWorld, habitat-sim) on construction, in the worker.
 
-**The id pass.** Learned perception runs with ``render_ids=False``: the world renders no
-instance-id image at all, so no world id can reach the agent. The world factories pass
-``render_ids`` to the world only when it is False (the default rendering is the world's own),
-and a world class that does not take the argument is refused with a clear error
-(:func:`check_render_ids`) rather than silently rendering ids: no fallback.
+**The id pass.** Every world factory takes ``render_ids``, which the job derives from its
+agent's perception (:attr:`EvalJob.render_ids`): learned perception runs with
+``render_ids=False``, so the world renders no instance-id image at all and no world id can
+reach the agent. MiniHouseWorld switches its id pass off; HabitatWorld and MeshWorld have no
+such switch, so their factories refuse ``render_ids=False`` with a clear error rather than
+silently rendering ids: no fallback.
 
 Introduced in notebook 06.
 """
 
 from __future__ import annotations
 
-import inspect
-
 from t2nav.agent.agent import T2NavAgent
-from t2nav.worlds.habitat import HabitatWorld
-from t2nav.worlds.mesh import MeshWorld
-from t2nav.worlds.minihouse import MiniHouseWorld
+from t2nav.core.registry import lookup
+from t2nav.worlds.episodes import load_split
 
 
-def accepts_render_ids(world_cls) -> bool:
-    """True when ``world_cls(...)`` takes a ``render_ids`` argument. Introduced in notebook 06."""
-    try:
-        return "render_ids" in inspect.signature(world_cls).parameters
-    except (TypeError, ValueError):  # pragma: no cover - builtins without a signature
-        return False
-
-
-def check_render_ids(world_cls, render_ids: bool) -> dict:
-    """``{"render_ids": False}`` for learned perception, ``{}`` for the oracle.
-
-    Raises
-    ------
-    ValueError
-        If ``render_ids`` is False and ``world_cls`` cannot switch its id pass off.
-
-    Introduced in notebook 06.
-    """
-    if render_ids:
-        return {}
-    if not accepts_render_ids(world_cls):
+def _refuse_without_ids(name: str, render_ids: bool) -> None:
+    if not render_ids:
         raise ValueError(
-            f"{world_cls.__name__} takes no render_ids argument in this build, so it cannot "
-            "switch its id pass off; learned perception needs a world that renders no ids"
+            f"world {name!r} always renders its id pass (it takes no render_ids switch), so it "
+            "cannot run learned perception; run it with --perception oracle"
         )
-    return {"render_ids": False}
 
 
 def minihouse_world(
     world_config,
+    render_ids: bool = True,
     scenes_dir: str | None = None,
     episodes_root: str | None = None,
-    render_ids: bool = True,
 ):
-    """Default world factory: an embedded MiniWorld house world (``render_ids`` above).
+    """The embedded MiniWorld house world (``render_ids=False``: no id pass at all).
 
     Introduced in notebook 06.
     """
-    extra = check_render_ids(MiniHouseWorld, render_ids)
-    return MiniHouseWorld(world_config, scenes_dir=scenes_dir, episodes_root=episodes_root,
-                          **extra)  # fmt: skip
+    cls = lookup("world", "minihouse")
+    return cls(
+        world_config, scenes_dir=scenes_dir, episodes_root=episodes_root, render_ids=render_ids
+    )
 
 
-def habitat_world(world_config, dataset, render_ids: bool = True, **kwargs):
-    """World factory for HM3D through habitat-sim (fails clearly when it is missing).
+def habitat_world(
+    world_config, episodes_root: str, split: str, scenes_dir: str, render_ids: bool = True
+):
+    """HM3D through habitat-sim: loads ``{episodes_root}/{split}`` in the worker.
 
-    ``dataset`` is the :class:`t2nav.worlds.episodes.Dataset` to run; ``kwargs`` go to
-    :class:`t2nav.worlds.habitat.HabitatWorld` (``scenes_dir``, ``scene_dataset_config``).
+    ``scenes_dir`` is habitat-lab's ``data/scene_datasets``. Fails clearly when habitat-sim is
+    missing, and for ``render_ids=False``.
 
     Introduced in notebook 06.
     """
-    kwargs.update(check_render_ids(HabitatWorld, render_ids))
-    return HabitatWorld(dataset, config=world_config, **kwargs)
+    _refuse_without_ids("habitat", render_ids)
+    dataset = load_split(episodes_root, split)
+    return lookup("world", "habitat")(dataset, scenes_dir=scenes_dir, config=world_config)
 
 
 def mesh_world(
@@ -84,7 +69,7 @@ def mesh_world(
     scenes_dir: str | None = None,
     render_ids: bool = True,
 ):
-    """World factory for HM3D-format files through MeshWorld (no habitat-sim).
+    """HM3D-format files through MeshWorld (no habitat-sim).
 
     Loads ``{episodes_root}/{split}`` in the worker, checking every start and view point in
     the meshes; ``scenes_dir`` is what the episodes' ``scene_id`` paths are relative to
@@ -92,10 +77,39 @@ def mesh_world(
 
     Introduced in notebook 06.
     """
-    extra = check_render_ids(MeshWorld, render_ids)
-    world, _ = MeshWorld.from_split(episodes_root, split, scenes_dir=scenes_dir,
-                                    config=world_config, **extra)  # fmt: skip
+    _refuse_without_ids("mesh", render_ids)
+    cls = lookup("world", "mesh")
+    world, _ = cls.from_split(episodes_root, split, scenes_dir=scenes_dir, config=world_config)
     return world
+
+
+#: How the evaluation builds each registered world from a split (its keyword arguments:
+#: ``scenes_dir`` and ``episodes_root``, plus ``split`` for the HM3D worlds).
+WORLD_FACTORIES = {
+    "minihouse": minihouse_world,
+    "habitat": habitat_world,
+    "mesh": mesh_world,
+}
+
+
+def world_factory(name: str):
+    """The factory of the registered world ``name`` (:data:`WORLD_FACTORIES`).
+
+    Raises
+    ------
+    ValueError
+        When ``name`` is not a registered world, or the evaluation cannot build it from a
+        split (the toy world); the message lists the names.
+
+    Introduced in notebook 06.
+    """
+    lookup("world", name)  # registered? (the message lists the registered names)
+    if name not in WORLD_FACTORIES:
+        raise ValueError(
+            f"world {name!r} is registered but has no evaluation factory; expected one of "
+            f"{tuple(WORLD_FACTORIES)}"
+        )
+    return WORLD_FACTORIES[name]
 
 
 def t2nav_agent(agent_config, world_config):
