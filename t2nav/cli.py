@@ -24,7 +24,10 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "t2nav.evaluation.cli.provenance",
         "check shipped results trace to commits and rerun",
     ),
-    "calibrate": ("t2nav.evaluation.calibration.sweeps", "set verify_score and TSLC's settings on the train split"),
+    "calibrate": (
+        "t2nav.evaluation.cli.calibrate",
+        "set verify_score and TSLC's settings on the train split",
+    ),
     "course": ("t2nav.course.cli", "build the course as HTML; check the exercises' shape"),
 }
 

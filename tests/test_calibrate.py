@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from t2nav.evaluation.calibration import sweeps as C
+from t2nav.evaluation.calibration.episodes import encode_run, replay_data, stratified
+from t2nav.evaluation.cli.calibrate import main as calibrate_main
 from t2nav.topology import TSLCConfig
 from t2nav.topology.revisits import true_revisits
 from t2nav.topology.sweep import signature_table
@@ -24,13 +26,11 @@ def fake_episodes():
 
 def test_stratified_covers_every_category_and_is_deterministic():
     eps = fake_episodes()
-    sub = C.stratified(eps, 8)
+    sub = stratified(eps, 8)
     assert len(sub) == 8
     assert {e.object_category for e in sub} == {"chair", "bed", "tv", "plant"}
-    assert [e.episode_id for e in C.stratified(list(reversed(eps)), 8)] == [
-        e.episode_id for e in sub
-    ]
-    assert len(C.stratified(eps, 100)) == 30
+    assert [e.episode_id for e in stratified(list(reversed(eps)), 8)] == [e.episode_id for e in sub]
+    assert len(stratified(eps, 100)) == 30
 
 
 def run(config, checks, d0=5.0, steps=100, poses=None):
@@ -71,7 +71,7 @@ def test_tslc_sweep_finds_laps_and_reports_the_paper_setting():
     runs = [run("term", [], steps=len(poses), poses=poses)]
     rows = C.tslc_rows(runs, 0.5, 10)
     assert len(rows) == len(C.THETA_GRID) * len(C.MIN_FEATURES_GRID) * len(C.EXCLUDE_GRID)
-    paper = next(r for r in rows if C._setting(r) == C.PAPER_TSLC)
+    paper = next(r for r in rows if C.setting(r) == C.PAPER_TSLC)
     assert paper["tp"] + paper["fn"] > 0  # the laps are true revisits
     best = C.choose_tslc(rows)
     assert best["min_features"] >= 1  # both diagrams must carry features
@@ -82,29 +82,79 @@ def test_tslc_sweep_finds_laps_and_reports_the_paper_setting():
 
 def test_refuses_val(tmp_path):
     with pytest.raises(SystemExit, match="val"):
-        C.main(["--split", "val", "--out", str(tmp_path / "x.json")])
+        calibrate_main(["--split", "val", "--out", str(tmp_path / "x.json")])
     with pytest.raises(SystemExit, match="configs"):
-        C.main(["--split", "ci", "--configs", "full", "--out", str(tmp_path / "x.json")])
+        calibrate_main(["--split", "ci", "--configs", "full", "--out", str(tmp_path / "x.json")])
 
 
-def test_reanalysis_from_saved_runs(tmp_path):
+def test_replay_data_round_trips_exactly_through_json():
+    """The calibration lines' replay data give the sweeps the very same numbers."""
     import json
-    import pickle
 
-    from t2nav.worlds.episodes import load_split
+    rng = np.random.default_rng(0)
+    t = np.linspace(0, 6 * np.pi, 120)
+    poses = np.c_[2 * np.cos(t), 2 * np.sin(t), t] + rng.normal(0, 0.05, (120, 3))
+    runs = [
+        run("baseline", [(20, 0.6, False, 3.0), (60, 0.71234567891, False, 0.5)], 5.0, 120, poses),
+        run("term", [(30, 0.8, False, float("inf")), (90, 0.2, True, 0.3)], 4.0, 120, poses),
+    ]
+    lines = []
+    for r in runs:
+        payload = encode_run(r["d0"], r["checks"], r["path"], r["revisits"], r["table"], r["steps"])
+        line = {"config": r["config"], "scene_id": "s", "episode_id": "0", "object_category": "c"}
+        lines.append(json.loads(json.dumps({**line, "calibration": payload}, allow_nan=False)))
+    back = [replay_data(ln) for ln in lines]
+    for a, b in zip(runs, back):
+        assert b["checks"] == [tuple(c) for c in a["checks"]] and b["d0"] == a["d0"]
+        assert np.array_equal(a["path"], b["path"]) and np.array_equal(a["revisits"], b["revisits"])
+        assert len(a["table"]) == len(b["table"]) > 0
+        for x, y in zip(a["table"], b["table"]):
+            assert (x.step, x.size) == (y.step, y.size)
+            for f in ("cand", "cand_size", "distance"):
+                assert np.array_equal(getattr(x, f), getattr(y, f))
+    assert C.verify_rows(back) == C.verify_rows(runs)
+    assert C.tslc_rows(back, 0.7, 10) == C.tslc_rows(runs, 0.7, 10)
 
-    eps = C.stratified(load_split(None, "ci").episodes, 2)
-    keys = [f"{e.scene_id}/{e.episode_id}" for e in eps]
-    runs = [run("term", [(30, 0.8, False, 0.4)]), run("baseline", [(40, 0.5, False, 2.0)])]
-    saved = {"runs": runs, "wall_s": 1.0, "commit": "abc", "keys": keys, "perception": "oracle"}
-    (tmp_path / "runs.pkl").write_bytes(pickle.dumps(saved))
+
+def test_calibrate_runs_through_the_runner_and_resumes(tmp_path, capsys):
+    """One ci episode: the runner's result file is the cache; a rerun reuses it unchanged."""
+    import importlib.util
+    import json
+
+    if importlib.util.find_spec("miniworld") is None:
+        pytest.skip("MiniWorld is not installed: pip install 't2nav[sim]'")
+    pytest.importorskip("torch")
     out = tmp_path / "cal.json"
-    argv = ["--split", "ci", "--episodes", "2", "--runs", str(tmp_path / "runs.pkl"),
-            "--out", str(out)]  # fmt: skip
-    assert C.main(argv) == 0
+    argv = [
+        "--split",
+        "ci",
+        "--episodes",
+        "1",
+        "--configs",
+        "baseline",
+        "--workers",
+        "1",
+        "--max-steps",
+        "60",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--set",
+        "tslc.r_search_m=2.5",
+    ]
+    assert calibrate_main(argv) == 0, capsys.readouterr().err
+    runs = tmp_path / "cal.runs" / "oracle"
+    lines = [json.loads(x) for x in (runs / "baseline.jsonl").read_text().splitlines()]
+    assert len(lines) == 1 and "calibration" in lines[0] and lines[0]["steps"] <= 60
+    assert (runs / "baseline.config.yaml").is_file()
+    assert "r_search_m: 2.5" in (runs / "baseline.config.yaml").read_text()
     doc = json.loads(out.read_text())
-    assert doc["commit"] == "abc" and doc["keys"] == keys
-    assert doc["verify_score"] > 0.5  # 0.5 stops baseline at a distractor 2 m away
-    with pytest.raises(SystemExit, match="other episodes"):
-        C.main(["--split", "ci", "--episodes", "1", "--runs", str(tmp_path / "runs.pkl"),
-                "--out", str(out)])  # fmt: skip
+    before = (runs / "baseline.jsonl").read_bytes()
+    assert calibrate_main(argv) == 0
+    assert (runs / "baseline.jsonl").read_bytes() == before  # resumed: nothing rerun
+    again = json.loads(out.read_text())
+    assert {k: v for k, v in again.items() if k != "wall_s"} == {
+        k: v for k, v in doc.items() if k != "wall_s"
+    }
+    with pytest.raises(SystemExit, match="verify_score"):
+        calibrate_main(argv + ["--set", "verify_score=0.5"])

@@ -33,12 +33,20 @@ from t2nav.evaluation.runs.runner import evaluate
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """Options shared by ``evaluate`` and ``reproduce``. Introduced in notebook 06."""
     p.add_argument("--dataset", choices=("embedded", "hm3d"), default="embedded")
-    p.add_argument("--world", choices=datasets.WORLDS, default=None,
-                   help="hm3d only: habitat (habitat-sim, navmesh; default) or mesh (MeshWorld, "
-                        "occupancy from the mesh; its numbers are not habitat-sim's)")  # fmt: skip
-    p.add_argument("--profile", choices=("unigoal", "habitat", "embedded"), default=None,
-                   help=f"hm3d only: embodiment profile (default {datasets.HM3D_PROFILE}, the "
-                        "paper's baseline; habitat = habitat-lab's benchmark)")  # fmt: skip
+    p.add_argument(
+        "--world",
+        choices=datasets.WORLDS,
+        default=None,
+        help="hm3d only: habitat (habitat-sim, navmesh; default) or mesh (MeshWorld, "
+        "occupancy from the mesh; its numbers are not habitat-sim's)",
+    )
+    p.add_argument(
+        "--profile",
+        choices=("unigoal", "habitat", "embedded"),
+        default=None,
+        help=f"hm3d only: embodiment profile (default {datasets.HM3D_PROFILE}, the "
+        "paper's baseline; habitat = habitat-lab's benchmark)",
+    )
     p.add_argument(
         "--episodes-root",
         default=None,
@@ -91,8 +99,10 @@ def world_choice(args) -> tuple[str, str]:
     Introduced in notebook 06.
     """
     if args.dataset != "hm3d" and (args.world or args.profile):
-        raise ValueError("--world and --profile apply to --dataset hm3d (the embedded dataset "
-                         "runs MiniHouseWorld with the embedded profile)")  # fmt: skip
+        raise ValueError(
+            "--world and --profile apply to --dataset hm3d (the embedded dataset "
+            "runs MiniHouseWorld with the embedded profile)"
+        )
     return args.world or "habitat", args.profile or datasets.HM3D_PROFILE
 
 
@@ -116,9 +126,13 @@ def main(argv: list[str]) -> int:
         default=None,
         help="result file (default results/<dataset>_<split>/<perception>/<config>.jsonl)",
     )
-    p.add_argument("--perception", choices=PERCEPTIONS, default=None,
-                   help="oracle (exact masks and labels) or learned (the kit's detector); "
-                        "default: AgentConfig's")  # fmt: skip
+    p.add_argument(
+        "--perception",
+        choices=PERCEPTIONS,
+        default=None,
+        help="oracle (exact masks and labels) or learned (the kit's detector); "
+        "default: AgentConfig's",
+    )
     p.add_argument("--log-dir", default=None, help="also write per-episode trajectory logs")
     add_run_arguments(p)
     args = p.parse_args(argv)
@@ -143,8 +157,9 @@ def main(argv: list[str]) -> int:
         )
         eps = episodes_of(args, dataset)
         label = datasets.dataset_label(args.dataset, world)
-        out = args.out or datasets.default_out(RESULTS_DIR, label, args.split, args.config,
-                                           job.perception)  # fmt: skip
+        out = args.out or datasets.default_out(
+            RESULTS_DIR, label, args.split, args.config, job.perception
+        )
         lines = evaluate(
             job,
             eps,

@@ -104,15 +104,19 @@ def main(argv: list[str]) -> int:
         print("t2nav provenance: --per-config must be >= 1", file=sys.stderr)
         return 2
     try:
-        report = check_run(args.results, args.per_config, args.sample_seed, args.workers,
-                           rerun=not args.no_rerun)  # fmt: skip
+        report = check_run(
+            args.results, args.per_config, args.sample_seed, args.workers, rerun=not args.no_rerun
+        )
     except ValueError as exc:
         print(f"t2nav provenance: {exc}", file=sys.stderr)
         return 2
     failed = False
     for name, problems in report.items():
-        status = "skipped" if name == "reruns" and args.no_rerun else (
-            "ok" if not problems else f"{len(problems)} problems")  # fmt: skip
+        status = (
+            "skipped"
+            if name == "reruns" and args.no_rerun
+            else ("ok" if not problems else f"{len(problems)} problems")
+        )
         print(f"{name}: {status}")
         for line in problems:
             print(f"  {line}")

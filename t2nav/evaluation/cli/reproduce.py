@@ -145,12 +145,16 @@ def shipping_provenance(run_dir: Path) -> RunProvenance:
     except ValueError:
         return prov  # not shipping: any tree will do, and the lines say which
     if prov.git_commit is None or prov.tree_clean is None:
-        raise ValueError(f"refusing to write into {run_dir}: not a git checkout, so the "
-                         "lines could not name their commit")  # fmt: skip
+        raise ValueError(
+            f"refusing to write into {run_dir}: not a git checkout, so the "
+            "lines could not name their commit"
+        )
     if not prov.tree_clean:
         shown = ", ".join(prov.dirty[:5])
-        raise ValueError(f"refusing to write into {run_dir} from a dirty tree (uncommitted: "
-                         f"{shown}); commit or stash first, or pass --out results/")  # fmt: skip
+        raise ValueError(
+            f"refusing to write into {run_dir} from a dirty tree (uncommitted: "
+            f"{shown}); commit or stash first, or pass --out results/"
+        )
     for path in sorted(Path(run_dir).glob("*/*.jsonl")):
         other = sorted({str(ln["git_commit"]) for ln in read_results(path)} - {prov.git_commit})
         if other:
@@ -167,13 +171,22 @@ def main(argv: list[str]) -> int:
     p.add_argument("--fast", action="store_true", help="the ci split (minutes) instead of val")
     p.add_argument("--split", default="val", help="split when not --fast (default val)")
     p.add_argument("--out", default=str(RESULTS_DIR), help="output root (default results/)")
-    p.add_argument("--configs", nargs="+", default=list(ORDER), choices=ABLATIONS,
-                   help="configurations, run in this order (default: %(default)s)")  # fmt: skip
+    p.add_argument(
+        "--configs",
+        nargs="+",
+        default=list(ORDER),
+        choices=ABLATIONS,
+        help="configurations, run in this order (default: %(default)s)",
+    )
     p.add_argument("--no-figures", action="store_true")
     p.add_argument("--figure-episodes", type=int, default=3)
     p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
-    p.add_argument("--perception", choices=(*PERCEPTIONS, "both"), default="learned",
-                   help="learned (default), oracle, or both (learned, then oracle)")  # fmt: skip
+    p.add_argument(
+        "--perception",
+        choices=(*PERCEPTIONS, "both"),
+        default="learned",
+        help="learned (default), oracle, or both (learned, then oracle)",
+    )
     add_run_arguments(p)
     args = p.parse_args(argv)
     split = _split(args)
@@ -189,8 +202,9 @@ def main(argv: list[str]) -> int:
                 ", ...); move or delete them: runs now go to <perception>/"
             )
         prov = shipping_provenance(run_dir)
-        dataset = datasets.load_dataset(args.dataset, split, args.episodes_root, args.scenes_dir,
-                                    world)  # fmt: skip
+        dataset = datasets.load_dataset(
+            args.dataset, split, args.episodes_root, args.scenes_dir, world
+        )
         eps = episodes_of(args, dataset)
         distractors = datasets.distractors_for(args.dataset, dataset, args.scenes_dir)
         hashes = datasets.data_hashes_for(args.dataset, dataset, args.scenes_dir)
@@ -198,20 +212,38 @@ def main(argv: list[str]) -> int:
             p_dir = run_dir / perception
             for cfg in args.configs:
                 job = build_job(
-                    cfg, args.dataset, split, args.seed, _world_overrides(args),
+                    cfg,
+                    args.dataset,
+                    split,
+                    args.seed,
+                    _world_overrides(args),
                     agent_overrides(args),
-                    episodes_root=args.episodes_root, scenes_dir=args.scenes_dir,
+                    episodes_root=args.episodes_root,
+                    scenes_dir=args.scenes_dir,
                     log_dir=str(p_dir / "logs" / cfg) if cfg in LOGGED else None,
-                    world=world, profile=profile, perception=perception,
-                )  # fmt: skip
+                    world=world,
+                    profile=profile,
+                    perception=perception,
+                )
                 t0 = time.perf_counter()
-                lines = evaluate(job, eps, p_dir / f"{cfg}.jsonl", workers=args.workers,
-                                 backend=args.backend, client=args.scheduler,
-                                 distractors=distractors, data_hashes=hashes,
-                                 progress=not args.no_progress, provenance=prov)  # fmt: skip
+                lines = evaluate(
+                    job,
+                    eps,
+                    p_dir / f"{cfg}.jsonl",
+                    workers=args.workers,
+                    backend=args.backend,
+                    client=args.scheduler,
+                    distractors=distractors,
+                    data_hashes=hashes,
+                    progress=not args.no_progress,
+                    provenance=prov,
+                )
                 sr = 100.0 * sum(ln["success_1m"] for ln in lines) / max(len(lines), 1)
-                print(f"[{perception} {cfg}] {len(lines)} episodes, SR@1.0m {sr:.1f} "
-                      f"({time.perf_counter() - t0:.0f} s)", flush=True)  # fmt: skip
+                print(
+                    f"[{perception} {cfg}] {len(lines)} episodes, SR@1.0m {sr:.1f} "
+                    f"({time.perf_counter() - t0:.0f} s)",
+                    flush=True,
+                )
         paths = write_tables(run_dir, run_dir / "tables", args.dataset, args.resamples, 0)
     except ValueError as exc:
         print(f"t2nav reproduce: {exc}", file=sys.stderr)

@@ -35,8 +35,12 @@ def main(argv: list[str]) -> int:
     p.add_argument("--dataset", default="embedded", help="dataset name printed in Table I")
     p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
     p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
-    p.add_argument("--perception", choices=(*PERCEPTIONS, "both"), default="both",
-                   help="runs to tabulate (default both: those present)")  # fmt: skip
+    p.add_argument(
+        "--perception",
+        choices=(*PERCEPTIONS, "both"),
+        default="both",
+        help="runs to tabulate (default both: those present)",
+    )
     p.add_argument("--print", action="store_true", help="also print the Markdown tables")
     args = p.parse_args(argv)
     out = Path(args.out) if args.out else Path(args.results) / "tables"

@@ -56,8 +56,14 @@ def _side_by_side(frame: np.ndarray, goal: np.ndarray | None, scale: int) -> np.
     return np.concatenate([pad(f), pad(g)], axis=1)[:, :-4]
 
 
-def write_gif(frames: Sequence[np.ndarray], path: str | Path, goal_rgb=None, fps: int = 8,
-              scale: int = 1, every: int = 1) -> Path:  # fmt: skip
+def write_gif(
+    frames: Sequence[np.ndarray],
+    path: str | Path,
+    goal_rgb=None,
+    fps: int = 8,
+    scale: int = 1,
+    every: int = 1,
+) -> Path:
     """Write RGB frames (T, H, W, 3) uint8 as a looping GIF, the goal image on the right.
 
     ``scale`` repeats pixels, ``every`` keeps every n-th frame; the goal image (H', W', 3)
@@ -76,8 +82,7 @@ def write_gif(frames: Sequence[np.ndarray], path: str | Path, goal_rgb=None, fps
     return path
 
 
-def episode_gif(world, episode, agent, path, episode_fn=run_episode, seed: int = 0,
-                **kw) -> Path:  # fmt: skip
+def episode_gif(world, episode, agent, path, episode_fn=run_episode, seed: int = 0, **kw) -> Path:
     """Run ``episode`` once with ``agent`` and write its animation to ``path`` (GIF).
 
     Introduced in notebook 06.

@@ -38,8 +38,7 @@ from t2nav.evaluation.runs.logs import log_path, read_log
 from t2nav.worlds.topdown import plot_topdown
 
 COLORS = {"baseline": "tab:orange", "full": "tab:blue", "term": "tab:green", "tslc": "tab:purple"}
-LABELS = {"baseline": "Baseline (UniGoal-like)", "full": "T²-Nav", "term": "+TeRM",
-          "tslc": "+TSLC"}  # fmt: skip
+LABELS = {"baseline": "Baseline (UniGoal-like)", "full": "T²-Nav", "term": "+TeRM", "tslc": "+TSLC"}
 
 
 def _axes(ax, figsize: tuple[float, float]):
@@ -72,8 +71,17 @@ def _outcome(line: dict[str, Any]) -> str:
     return f"{ok}, {line['path_length_m']:.1f} m, SPL {100 * line['spl_1m']:.0f}"
 
 
-def plot_run_on_map(spec, episode, goal, record: EpisodeRecord, line=None, config="full",
-                    ax=None, frontiers=True, base=True):  # fmt: skip
+def plot_run_on_map(
+    spec,
+    episode,
+    goal,
+    record: EpisodeRecord,
+    line=None,
+    config="full",
+    ax=None,
+    frontiers=True,
+    base=True,
+):
     """One configuration's trajectory (and frontier goals) on the house map.
 
     Parameters
@@ -101,18 +109,42 @@ def plot_run_on_map(spec, episode, goal, record: EpisodeRecord, line=None, confi
     style = wide if config == "baseline" else {"ls": "--", "lw": 1.8}
     z = 7 if config == "baseline" else 8
     ax.plot(pos[:, 0], pos[:, 2], color=color, label=label, zorder=z, **style)
-    ax.plot(pos[-1, 0], pos[-1, 2], "o", color=color, mec="k", ms=7, zorder=z + 2,
-            label=f"{LABELS.get(config, config)}: stop")  # fmt: skip
+    ax.plot(
+        pos[-1, 0],
+        pos[-1, 2],
+        "o",
+        color=color,
+        mec="k",
+        ms=7,
+        zorder=z + 2,
+        label=f"{LABELS.get(config, config)}: stop",
+    )
     if frontiers:
         fw = episode_to_world(
             episode.start_position, episode.start_yaw, record.agent.frontier_goals()
         )
         if len(fw):
-            ax.scatter(fw[:, 0], fw[:, 1], marker="X", s=40, color=color, edgecolor="k",
-                       linewidth=0.5, zorder=9, label="frontier goals (in order)")  # fmt: skip
+            ax.scatter(
+                fw[:, 0],
+                fw[:, 1],
+                marker="X",
+                s=40,
+                color=color,
+                edgecolor="k",
+                linewidth=0.5,
+                zorder=9,
+                label="frontier goals (in order)",
+            )
             for i, (x, z) in enumerate(fw[:12], start=1):
-                ax.annotate(str(i), (x, z), fontsize="small", color=color, zorder=9,
-                            xytext=(3, 3), textcoords="offset points")  # fmt: skip
+                ax.annotate(
+                    str(i),
+                    (x, z),
+                    fontsize="small",
+                    color=color,
+                    zorder=9,
+                    xytext=(3, 3),
+                    textcoords="offset points",
+                )
     # below the map, so it covers neither house nor path
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize="small", framealpha=0.85)
     return ax
@@ -151,11 +183,13 @@ def comparison_figures(
     if not keys:
         raise ValueError(f"run_dir {str(run_dir)!r}: no episode has logs of {list(configs)}")
     eps = {episode_key(e): e for e in dataset.episodes}
-    fig6, ax6 = plt.subplots(len(keys), len(configs), figsize=(4.2 * len(configs), 6.2 * len(keys)),
-                             squeeze=False)  # fmt: skip
+    fig6, ax6 = plt.subplots(
+        len(keys), len(configs), figsize=(4.2 * len(configs), 6.2 * len(keys)), squeeze=False
+    )
     width = min(max(4.4 * len(keys), 6.4), 10.0)  # wider figures are shrunk below legible text
-    fig7, ax7 = plt.subplots(1, len(keys), figsize=(width, min(width / len(keys), 4.4) + 2.8),
-                             squeeze=False)  # fmt: skip
+    fig7, ax7 = plt.subplots(
+        1, len(keys), figsize=(width, min(width / len(keys), 4.4) + 2.8), squeeze=False
+    )
     for i, k in enumerate(keys):
         ep = eps[k]
         goal = dataset.goal_of(ep)
@@ -164,12 +198,22 @@ def comparison_figures(
             record = read_log(log_path(run_dir / "logs" / c, k))
             plot_run_on_map(spec, ep, goal, record, lines[c].get(k), c, ax=ax6[i, j])
             ax6[i, j].set_title(f"{LABELS.get(c, c)}: {k}", fontsize=10)
-            plot_run_on_map(spec, ep, goal, record, lines[c].get(k), c, ax=ax7[0, i],
-                            frontiers=False, base=(j == 0))  # fmt: skip
+            plot_run_on_map(
+                spec,
+                ep,
+                goal,
+                record,
+                lines[c].get(k),
+                c,
+                ax=ax7[0, i],
+                frontiers=False,
+                base=(j == 0),
+            )
         ax7[0, i].set_title(k, fontsize=10)
     rule = "episodes with the largest |path-length difference| between the two"
-    fig6.suptitle(f"Frontier choices (X, numbered in order) of {' vs '.join(configs)}\n{rule}",
-                  fontsize=10)  # fmt: skip
+    fig6.suptitle(
+        f"Frontier choices (X, numbered in order) of {' vs '.join(configs)}\n{rule}", fontsize=10
+    )
     fig7.suptitle(f"Trajectories of {' vs '.join(configs)}\n{rule}", fontsize=10)
     for fig in (fig6, fig7):
         fig.set_layout_engine("constrained")
@@ -197,8 +241,15 @@ def plot_summary(runs: dict[str, list], ax=None, n_resamples: int = 10_000, seed
         x = np.arange(len(METRICS)) + (i - (len(names) - 1) / 2) * width
         means = np.array([s[f].mean for f, _ in METRICS])
         err = np.array([[s[f].mean - s[f].low, s[f].high - s[f].mean] for f, _ in METRICS]).T
-        ax.bar(x, means, width, yerr=err, capsize=3, color=COLORS.get(name, None),
-               label=f"{LABELS.get(name, name)} (N={s.n})")  # fmt: skip
+        ax.bar(
+            x,
+            means,
+            width,
+            yerr=err,
+            capsize=3,
+            color=COLORS.get(name, None),
+            label=f"{LABELS.get(name, name)} (N={s.n})",
+        )
     ax.set_xticks(np.arange(len(METRICS)))
     ax.set_xticklabels([label for _, label in METRICS])
     ax.set_ylabel("percent")

@@ -95,10 +95,13 @@ def module_effects(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
                 sc = loop_scores(p_runs[cfg])
                 p = "–" if sc["precision"] is None else f"{sc['precision']:.2f}"
                 r = "–" if sc["recall"] is None else f"{sc['recall']:.2f}"
-                pr.append(f"{perception} {cfg}: precision {p} ({sc['detections_true']}/"
-                          f"{sc['detections']}), recall {r} ({sc['events_detected']}/"
-                          f"{sc['events']})")  # fmt: skip
+                pr.append(
+                    f"{perception} {cfg}: precision {p} ({sc['detections_true']}/"
+                    f"{sc['detections']}), recall {r} ({sc['events_detected']}/"
+                    f"{sc['events']})"
+                )
     if pr:
         notes.append("TSLC's loop detections against the true loops: " + "; ".join(pr) + ".")
-    return Table(cols, rows, "Where TeRM and TSLC help or hurt (kit runs only)", notes,
-                 align="llllrrr")  # fmt: skip
+    return Table(
+        cols, rows, "Where TeRM and TSLC help or hurt (kit runs only)", notes, align="llllrrr"
+    )

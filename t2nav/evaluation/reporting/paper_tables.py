@@ -180,8 +180,11 @@ def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
         "Perception: learned = the kit's detector on RGB (the world renders no ids); oracle ="
         " exact masks and labels from the world's id pass (an upper bound).",
     ]
-    ids = {(p, c): frozenset(line_key(ln) for ln in lines)
-           for p, p_runs in per.items() for c, lines in p_runs.items()}  # fmt: skip
+    ids = {
+        (p, c): frozenset(line_key(ln) for ln in lines)
+        for p, p_runs in per.items()
+        for c, lines in p_runs.items()
+    }
     if len(set(ids.values())) > 1:
         notes.append("Warning: the kit's runs were not all made on the same episodes.")
     caption = "Table II: ablation of TeRM and TSLC under learned and oracle perception (%)"
@@ -213,8 +216,10 @@ def write_tables(
     if perceptions is not None:
         runs = {p: r for p, r in runs.items() if p in perceptions}
     if not runs:
-        raise ValueError(f"results_dir {str(results_dir)!r} holds no <config>.jsonl result file"
-                         " (nor <perception>/<config>.jsonl)")  # fmt: skip
+        raise ValueError(
+            f"results_dir {str(results_dir)!r} holds no <config>.jsonl result file"
+            " (nor <perception>/<config>.jsonl)"
+        )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
@@ -226,13 +231,20 @@ def write_tables(
     if any(len(r) > 1 for r in runs.values()):
         tables.append(("module_effects", module_effects(runs, n_resamples, seed)))
     for name, table in tables:
-        for ext, text in (("md", table.to_markdown()), ("tex", table.to_latex()),
-                          ("json", table.to_json())):  # fmt: skip
+        for ext, text in (
+            ("md", table.to_markdown()),
+            ("tex", table.to_latex()),
+            ("json", table.to_json()),
+        ):
             path = out_dir / f"{name}.{ext}"
             path.write_text(text, encoding="utf-8")
             written.append(path)
-    params = {"dataset": dataset, "n_resamples": int(n_resamples), "seed": int(seed),
-              "perceptions": None if perceptions is None else list(perceptions)}  # fmt: skip
+    params = {
+        "dataset": dataset,
+        "n_resamples": int(n_resamples),
+        "seed": int(seed),
+        "perceptions": None if perceptions is None else list(perceptions),
+    }
     path = out_dir / PARAMS_FILE
     path.write_text(json.dumps(params, sort_keys=True) + "\n", encoding="utf-8")
     written.append(path)
@@ -250,13 +262,23 @@ def check_tables(run_dir: str | Path) -> list[str]:
         return [f"{params_path}: missing (the tables' arguments), cannot regenerate"]
     params: dict[str, Any] = json.loads(params_path.read_text(encoding="utf-8"))
     with tempfile.TemporaryDirectory() as tmp:
-        write_tables(run_dir, tmp, params["dataset"], params["n_resamples"], params["seed"],
-                     params.get("perceptions"))  # fmt: skip
+        write_tables(
+            run_dir,
+            tmp,
+            params["dataset"],
+            params["n_resamples"],
+            params["seed"],
+            params.get("perceptions"),
+        )
         fresh = {p.name: p.read_bytes() for p in Path(tmp).iterdir()}
     old = {p.name: p.read_bytes() for p in shipped.iterdir() if p.is_file()}
-    problems = [f"{shipped / n}: not regenerated from the lines"
-                for n in sorted(set(old) - set(fresh))]  # fmt: skip
+    problems = [
+        f"{shipped / n}: not regenerated from the lines" for n in sorted(set(old) - set(fresh))
+    ]
     problems += [f"{shipped / n}: missing" for n in sorted(set(fresh) - set(old))]
-    problems += [f"{shipped / n}: differs from the table regenerated from the lines"
-                 for n in sorted(set(old) & set(fresh)) if old[n] != fresh[n]]  # fmt: skip
+    problems += [
+        f"{shipped / n}: differs from the table regenerated from the lines"
+        for n in sorted(set(old) & set(fresh))
+        if old[n] != fresh[n]
+    ]
     return problems

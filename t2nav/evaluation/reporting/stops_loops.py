@@ -74,9 +74,20 @@ def stops_and_loops(runs: dict) -> Table:
 
     Introduced in notebook 06.
     """
-    cols = ["Perception", "Configuration", "N", "Verified", "Final guess", "No stop",
-            "SR@0.1m", "SPL@0.1m", "Loop detections", "Precision", "Episodes with loops",
-            "Recall"]  # fmt: skip
+    cols = [
+        "Perception",
+        "Configuration",
+        "N",
+        "Verified",
+        "Final guess",
+        "No stop",
+        "SR@0.1m",
+        "SPL@0.1m",
+        "Loop detections",
+        "Precision",
+        "Episodes with loops",
+        "Recall",
+    ]
     rows = []
     for perception, p_runs in by_perception(runs).items():
         for cfg in CONFIGS:
@@ -86,15 +97,22 @@ def stops_and_loops(runs: dict) -> Table:
             stops = stop_counts(lines)
             lp = loop_scores(lines)
             tslc = cfg in ("tslc", "full")
-            rows.append([
-                perception, cfg, str(len(lines)), str(stops["verified"]),
-                str(stops["final_guess"]), str(stops["none"]),
-                _mean_pct(lines, "success_0p1m"), _mean_pct(lines, "spl_0p1m"),
-                str(lp["detections"]),
-                _ratio(lp["detections_true"], lp["detections"]) if tslc else "– (no TSLC)",
-                str(lp["episodes_with_loops"]),
-                _ratio(lp["events_detected"], lp["events"]) if tslc else "– (no TSLC)",
-            ])  # fmt: skip
+            rows.append(
+                [
+                    perception,
+                    cfg,
+                    str(len(lines)),
+                    str(stops["verified"]),
+                    str(stops["final_guess"]),
+                    str(stops["none"]),
+                    _mean_pct(lines, "success_0p1m"),
+                    _mean_pct(lines, "spl_0p1m"),
+                    str(lp["detections"]),
+                    _ratio(lp["detections_true"], lp["detections"]) if tslc else "– (no TSLC)",
+                    str(lp["episodes_with_loops"]),
+                    _ratio(lp["events_detected"], lp["events"]) if tslc else "– (no TSLC)",
+                ]
+            )
     notes = [
         "Stops: verified = STOP after a passed verification; final guess = STOP at the best"
         " candidate seen once the final-guess phase began (no threshold); no stop = step budget"
@@ -107,5 +125,11 @@ def stops_and_loops(runs: dict) -> Table:
         " recall = detected loop events / true loop events (consecutive revisit steps form one"
         " event), summed over episodes; episodes with loops counts those with a true event.",
     ]
-    return Table(cols, rows, "Stops and loop detections per configuration", notes,
-                 align="llrrrrrrrrrr", wide=True)  # fmt: skip
+    return Table(
+        cols,
+        rows,
+        "Stops and loop detections per configuration",
+        notes,
+        align="llrrrrrrrrrr",
+        wide=True,
+    )

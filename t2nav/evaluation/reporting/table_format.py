@@ -82,8 +82,12 @@ class Table:
 
     def to_json(self) -> str:
         """The table's content as indented JSON (caption, columns, rows, notes), one file."""
-        doc = {"caption": self.caption, "columns": self.columns, "rows": self.rows,
-               "notes": self.notes}  # fmt: skip
+        doc = {
+            "caption": self.caption,
+            "columns": self.columns,
+            "rows": self.rows,
+            "notes": self.notes,
+        }
         return json.dumps(doc, ensure_ascii=False, indent=1) + "\n"
 
     def to_latex(self) -> str:

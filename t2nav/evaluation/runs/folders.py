@@ -14,8 +14,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from t2nav.evaluation.runs.files import read_results
 from t2nav.agent.config import PERCEPTIONS
+from t2nav.evaluation.runs.files import read_results
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 
@@ -45,8 +45,9 @@ def load_runs(results_dir: str | Path, configs: Sequence[str] = CONFIGS) -> dict
         for field in ("config_hash", "perception"):
             values = sorted({str(ln[field]) for ln in lines})
             if len(values) > 1:
-                raise ValueError(f"{path}: lines from {len(values)} configurations: "
-                                 f"{field} {values}")  # fmt: skip
+                raise ValueError(
+                    f"{path}: lines from {len(values)} configurations: {field} {values}"
+                )
         names = sorted({ln["config"] for ln in lines})
         if names != [name]:
             raise ValueError(f"{path}: expected config {name!r}, lines say {names}")
@@ -72,8 +73,10 @@ def load_perceptions(run_dir: str | Path, configs: Sequence[str] = CONFIGS) -> d
     flat = load_runs(run_dir, configs)
     nested = [p for p in PERCEPTIONS if any((run_dir / p / f"{c}.jsonl").exists() for c in configs)]
     if flat and nested:
-        raise ValueError(f"{run_dir}: holds both <config>.jsonl and {nested[0]}/<config>.jsonl "
-                         "result files; move one of them away")  # fmt: skip
+        raise ValueError(
+            f"{run_dir}: holds both <config>.jsonl and {nested[0]}/<config>.jsonl "
+            "result files; move one of them away"
+        )
     if flat:
         return by_perception(flat)
     out = {}

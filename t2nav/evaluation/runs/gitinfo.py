@@ -45,8 +45,9 @@ class RunProvenance:
 
 def _git(root: Path, *args: str) -> subprocess.CompletedProcess:
     env = dict(os.environ, LC_ALL="C", GIT_OPTIONAL_LOCKS="0")
-    return subprocess.run(["git", "-C", str(root), *args], capture_output=True, env=env,
-                          check=False)  # fmt: skip
+    return subprocess.run(
+        ["git", "-C", str(root), *args], capture_output=True, env=env, check=False
+    )
 
 
 @functools.lru_cache(maxsize=4)

@@ -203,4 +203,3 @@ def build_job(
         agent_factory=t2nav_agent,
         log_dir=log_dir,
     )
-

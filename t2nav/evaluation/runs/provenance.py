@@ -30,8 +30,8 @@ import numpy as np
 
 from t2nav.evaluation.runs import datasets
 from t2nav.evaluation.runs.datasets import episode_key
-from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor
+from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.lines import deterministic_view, line_key
 from t2nav.evaluation.runs.runner import evaluate
 
@@ -56,11 +56,15 @@ def check_commits(runs: dict[str, dict[str, list]]) -> list[str]:
                 if commit not in verdict:
                     verdict[commit] = commit_known(commit) and is_ancestor(commit)
                 if not verdict[commit]:
-                    problems.append(f"{where}: field 'git_commit' is {commit!r}, not a commit "
-                                    "in the history of HEAD")  # fmt: skip
+                    problems.append(
+                        f"{where}: field 'git_commit' is {commit!r}, not a commit "
+                        "in the history of HEAD"
+                    )
                 if ln.get("tree_clean") is not True:
-                    problems.append(f"{where}: field 'tree_clean' is {ln.get('tree_clean')!r} "
-                                    "(computed from uncommitted code)")  # fmt: skip
+                    problems.append(
+                        f"{where}: field 'tree_clean' is {ln.get('tree_clean')!r} "
+                        "(computed from uncommitted code)"
+                    )
     return problems
 
 
@@ -138,8 +142,9 @@ def compare_lines(shipped: list, rerun: list, where: str) -> list[str]:
         b = deterministic_view(got[key], provenance=False)
         diff = sorted(f for f in set(a) | set(b) if a.get(f) != b.get(f))
         for f in diff[:5]:
-            problems.append(f"{where} {key}: field {f!r} is {a.get(f)!r} shipped, "
-                            f"{b.get(f)!r} rerun")  # fmt: skip
+            problems.append(
+                f"{where} {key}: field {f!r} is {a.get(f)!r} shipped, {b.get(f)!r} rerun"
+            )
     return problems
 
 
@@ -162,15 +167,26 @@ def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None =
         missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
         if missing:
             raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
-        job = build_job(config, "embedded", split, int(lines[0]["seed"]),
-                             episodes_root=episodes_root, scenes_dir=scenes_dir,
-                             perception=perception)  # fmt: skip
+        job = build_job(
+            config,
+            "embedded",
+            split,
+            int(lines[0]["seed"]),
+            episodes_root=episodes_root,
+            scenes_dir=scenes_dir,
+            perception=perception,
+        )
         with tempfile.TemporaryDirectory() as tmp:
-            return evaluate(job, [by_key[line_key(ln)] for ln in lines], Path(tmp) / "r.jsonl",
-                            workers=workers, progress=False,
-                            distractors=datasets.distractors_for("embedded", dataset, scenes_dir),
-                            data_hashes=datasets.data_hashes_for("embedded", dataset, scenes_dir),
-                            provenance=RunProvenance(None, None))  # fmt: skip
+            return evaluate(
+                job,
+                [by_key[line_key(ln)] for ln in lines],
+                Path(tmp) / "r.jsonl",
+                workers=workers,
+                progress=False,
+                distractors=datasets.distractors_for("embedded", dataset, scenes_dir),
+                data_hashes=datasets.data_hashes_for("embedded", dataset, scenes_dir),
+                provenance=RunProvenance(None, None),
+            )
 
     return rerun
 

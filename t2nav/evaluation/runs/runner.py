@@ -124,8 +124,9 @@ def _run_dask(job, tasks, client, n_local: int = 1):
         if isinstance(client, str):
             own = Client(client)
         else:
-            own = Client(n_workers=n_local, threads_per_worker=1, processes=True,
-                         dashboard_address=None)  # fmt: skip
+            own = Client(
+                n_workers=n_local, threads_per_worker=1, processes=True, dashboard_address=None
+            )
         client = own
     try:
         futures = client.map(_task, [job] * len(tasks), tasks, pure=False)
@@ -195,11 +196,16 @@ def evaluate(
         )
     other = sorted({str(ln.get("perception")) for ln in done} - {job.perception})
     if other:
-        raise ValueError(f"{out_path}: holds results of perception {other}, not "
-                         f"{job.perception!r}; use another --out")  # fmt: skip
+        raise ValueError(
+            f"{out_path}: holds results of perception {other}, not "
+            f"{job.perception!r}; use another --out"
+        )
     data_hashes = data_hashes or {}
-    stale = [R.line_key(ln) for ln in done
-             if ln.get("data_hash", "") != data_hashes.get(R.line_key(ln), "")]  # fmt: skip
+    stale = [
+        R.line_key(ln)
+        for ln in done
+        if ln.get("data_hash", "") != data_hashes.get(R.line_key(ln), "")
+    ]
     if stale:
         raise ValueError(
             f"{out_path}: {len(stale)} finished episodes (e.g. {stale[0]}) were run on other "
