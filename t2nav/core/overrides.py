@@ -10,12 +10,10 @@ tuples (``a,b,c``, optionally in brackets). An unknown key or a value its field 
 raises ValueError naming the key and the value and listing the valid keys.
 
 Why plain dataclasses and this small parser rather than OmegaConf structured configs (as
-habitat-lab uses): the kit's configurations already are frozen, typed dataclasses that every
-box imports directly, the core must install on Python 3.9 without new dependencies (OmegaConf
-would be one, with its own YAML library), and the only features needed are dotted
-assignment, type-checked parsing and a readable dump; OmegaConf's interpolation, merging of
-YAML files and its mutable ``DictConfig`` objects are not used, and converting back and forth
-would put a second representation of every config beside the dataclass.
+habitat-lab uses): the kit's configs already are frozen, typed dataclasses that every box
+imports; the core installs on Python 3.9 with no new dependency (OmegaConf would be one, with
+its YAML library); only dotted assignment, typed parsing and a readable dump are needed, not
+interpolation, YAML merging or a second, mutable ``DictConfig`` copy of every config.
 
 :func:`to_dict` gives the nested plain form; :func:`dump_yaml` writes it as block YAML (a
 subset every YAML 1.1 / 1.2 reader parses back to the same values); :func:`from_dict` rebuilds
@@ -35,6 +33,8 @@ from typing import Any
 _TRUE = ("true", "yes", "on")
 _FALSE = ("false", "no", "off")
 _NONE = ("none", "null", "~")
+#: Plain words a YAML 1.1 reader takes for booleans or null: quoted when they are keys.
+_YAML_WORDS = ("y", "n", "yes", "no", "on", "off", "true", "false", "null")
 
 
 def _split_top(text: str, sep: str) -> list[str]:
@@ -224,18 +224,19 @@ def apply_overrides(obj: Any, overrides: Mapping[str, Any], _prefix: str = "") -
     for key, value in overrides.items():
         head, _, rest = str(key).partition(".")
         full = _prefix + str(key)
+        shown = value if isinstance(value, str) else repr(value)
         current = getattr(obj, head, None) if head in fields else None
         is_node = dataclasses.is_dataclass(current) and not isinstance(current, type)
         if head not in fields or (rest and not is_node):
             valid = ", ".join(field_paths(obj, _prefix))
-            raise ValueError(f"--set {full}={value!r}: unknown key; valid keys: {valid}")
+            raise ValueError(f"--set {full}={shown}: unknown key; valid keys: {valid}")
         if is_node and (rest or isinstance(value, Mapping)):
             sub = {rest: value} if rest else dict(value)
             nested.setdefault(head, {}).update(sub)
             continue
         if is_node and not isinstance(value, type(current)):
             valid = ", ".join(field_paths(current, f"{_prefix}{head}."))
-            raise ValueError(f"--set {full}={value!r}: {full} is a group; set one of: {valid}")
+            raise ValueError(f"--set {full}={shown}: {full} is a group; set one of: {valid}")
         members = _members(_annotation(fields[head].type))
         try:
             if isinstance(value, str):
@@ -243,7 +244,7 @@ def apply_overrides(obj: Any, overrides: Mapping[str, Any], _prefix: str = "") -
             else:
                 changes[head] = _fits(members, value)
         except ValueError as exc:
-            raise ValueError(f"--set {full}={value!r}: {exc}") from None
+            raise ValueError(f"--set {full}={shown}: {exc}") from None
     for head, sub in nested.items():
         changes[head] = apply_overrides(getattr(obj, head), sub, f"{_prefix}{head}.")
     return dataclasses.replace(obj, **changes) if changes else obj
@@ -309,7 +310,8 @@ def dump_yaml(data: Mapping[str, Any], indent: int = 0) -> str:
     pad = " " * indent
     out = []
     for key, value in data.items():
-        name = key if str(key).isidentifier() else json.dumps(str(key))
+        plain = str(key).isidentifier() and str(key).lower() not in _YAML_WORDS
+        name = key if plain else json.dumps(str(key))
         if isinstance(value, Mapping) and value:
             out.append(f"{pad}{name}:\n" + dump_yaml(value, indent + 2))
         else:
