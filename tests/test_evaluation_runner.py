@@ -301,3 +301,54 @@ def test_a_job_whose_agent_ignores_the_perception_axis_fails(tmp_path):
     learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
     with pytest.raises(ValueError, match="agent's log says 'oracle'"):
         evaluate(learned, fake_episodes(1), tmp_path / "r.jsonl", progress=False)
+
+
+def test_each_result_file_has_its_resolved_config_whose_hash_is_the_lines(tmp_path):
+    pytest.importorskip("yaml")
+    from dataclasses import replace as dc_replace
+
+    from t2nav.core.overrides import apply_overrides
+    from t2nav.evaluation.runs.resolved import config_path, hash_of, read_resolved
+
+    job = fake_job()
+    job = dc_replace(job, agent_config=apply_overrides(job.agent_config, {"tslc.theta_w": "3"}))
+    out = tmp_path / "full.jsonl"
+    lines = evaluate(job, fake_episodes(2), out, progress=False)
+    path = config_path(out)
+    assert path == tmp_path / "full.config.yaml" and path.is_file()
+    doc = read_resolved(path)
+    assert doc["agent"]["tslc"]["theta_w"] == 3.0 and doc["world"] == to_plain(job.world_config)
+    assert {ln["config_hash"] for ln in lines} == {doc["config_hash"]} == {hash_of(doc)}
+    doc["agent"]["tslc"]["theta_w"] = 2.0
+    assert hash_of(doc) != lines[0]["config_hash"]
+
+
+def to_plain(config):
+    from t2nav.core.overrides import to_dict
+
+    return to_dict(config)
+
+
+def test_evaluate_set_names_an_unknown_key(capsys):
+    from t2nav.evaluation.cli.evaluate import main
+
+    rc = main(["--split", "ci", "--config", "full", "--set", "verify_scor=0.7", "--no-progress"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "verify_scor=0.7: unknown key" in err and "verify_score" in err
+
+
+def test_build_job_picks_the_world_by_registered_name():
+    from t2nav.evaluation.runs.job import build_job
+    from t2nav.evaluation.runs.worlds import minihouse_world, world_factory
+
+    job = build_job("term", "embedded", "ci", perception="learned", agent_overrides={})
+    assert job.world_factory is minihouse_world and job.perception == "learned"
+    assert not job.render_ids and job.agent_config.use_term and not job.agent_config.use_tslc
+    with pytest.raises(ValueError, match="world 'sonar' is not registered.*minihouse"):
+        world_factory("sonar")
+    with pytest.raises(ValueError, match="'toy' is registered but has no evaluation factory"):
+        world_factory("toy")
+    with pytest.raises(ValueError, match="choose the perception with --perception"):
+        build_job(
+            "full", "embedded", "ci", perception="oracle", agent_overrides={"perception": "x"}
+        )
