@@ -20,6 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from t2nav.agent.config import PERCEPTIONS
+
 CONFIGS = ("baseline", "term", "tslc", "full")
 
 
@@ -50,13 +52,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--split", default="val")
     ap.add_argument("--episodes", type=int, default=4, help="episodes per configuration")
-    ap.add_argument("--perception", choices=("oracle", "learned", "both"), default="both")
+    ap.add_argument("--perception", choices=(*PERCEPTIONS, "both"), default="both")
     ap.add_argument("--max-steps", type=int, default=None)
     ap.add_argument("--workers", type=int, default=2, help="workers of the extrapolated run")
     ap.add_argument("--speedup", type=float, default=1.8, help="speed-up of --workers")
     ap.add_argument("--out", default=None, help="JSON with the raw numbers")
     args = ap.parse_args(argv)
-    wanted = ("oracle", "learned") if args.perception == "both" else (args.perception,)
+    wanted = PERCEPTIONS if args.perception == "both" else (args.perception,)
     results = {}
     for perception in wanted:
         try:
