@@ -1,9 +1,11 @@
-"""The worlds (simulator backends) of :mod:`t2nav.core.registry`, by name.
+"""The world backends, registered by name in :mod:`t2nav.core.registry` (kind ``"world"``).
 
-Each name maps to the backend's World class, imported only when looked up. The evaluation
-builds its worlds through ``lookup("world", name)`` (:mod:`t2nav.evaluation.runs.worlds`).
+Imported once by :mod:`t2nav.worlds`, so importing the package registers every backend;
+each target is imported only when :func:`t2nav.core.registry.lookup` asks for it, so no
+simulator (MiniWorld, habitat-sim, moderngl) loads here. A new backend is a subpackage of
+``t2nav/worlds/`` and one line below.
 
-Introduced in notebook 05.
+Introduced in notebook 00.
 """
 
 from __future__ import annotations
@@ -13,4 +15,4 @@ from t2nav.core.registry import register
 register("world", "minihouse", "t2nav.worlds.minihouse:MiniHouseWorld", owner=__name__)
 register("world", "mesh", "t2nav.worlds.mesh:MeshWorld", owner=__name__)
 register("world", "habitat", "t2nav.worlds.habitat:HabitatWorld", owner=__name__)
-register("world", "toy", "t2nav.worlds.toyworld:ToyWorld", owner=__name__)
+register("world", "toy", "t2nav.worlds.toy:ToyWorld", owner=__name__)
