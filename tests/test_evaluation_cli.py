@@ -64,3 +64,26 @@ def test_hm3d_fails_clearly_without_habitat(tmp_path, capsys):
 def test_evaluate_rejects_bad_config():
     with pytest.raises(SystemExit):
         cli.main(["evaluate", "--split", "ci", "--config", "nope"])
+
+
+def test_reproduce_takes_set_overrides(tmp_path, capsys, monkeypatch):
+    """``--set`` reaches the agent configuration of reproduce's jobs (a bad key fails early)."""
+    from t2nav.evaluation.cli import reproduce
+
+    seen = []
+    real = reproduce.build_job
+
+    def spy(*args, **kwargs):
+        job = real(*args, **kwargs)
+        seen.append(job.agent_config)
+        raise ValueError("stop after the first job")
+
+    args = ["--fast", "--limit", "1", "--out", str(tmp_path), "--perception", "oracle"]
+    monkeypatch.setattr(reproduce, "build_job", spy)
+    rc = reproduce.main(args + ["--set", "verify_score=0.7", "--set", "tslc.theta_w=3"])
+    assert rc == 2 and "stop after the first job" in capsys.readouterr().err
+    assert seen[0].verify_score == 0.7 and seen[0].tslc.theta_w == 3.0
+    monkeypatch.undo()
+    assert reproduce.main(args + ["--set", "tslc.thetaw=3"]) == 2
+    err = capsys.readouterr().err
+    assert "tslc.thetaw=3: unknown key" in err and "tslc.theta_w" in err
