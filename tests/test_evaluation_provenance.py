@@ -181,3 +181,22 @@ def test_reproduce_refuses_a_run_folder_of_the_older_flat_layout(tmp_path, capsy
     (run / "full.jsonl").write_text('{"schema":1}\n')
     rc = cli_reproduce.main(["--fast", "--out", str(tmp_path), "--perception", "oracle"])
     assert rc == 2 and "older flat layout (full.jsonl" in capsys.readouterr().err
+
+
+def test_configs_writes_the_resolved_yaml_only_where_the_hash_is_reproduced(tmp_path):
+    from t2nav.evaluation.cli.provenance import write_configs
+    from t2nav.evaluation.runs.job import build_job
+
+    run = tmp_path / "embedded_ci"
+    for cfg, good in (("baseline", True), ("term", False)):
+        job = build_job(cfg, "embedded", "ci", 0, perception="oracle")
+        line = RF.read_results(_run_dir(tmp_path / cfg) / "oracle" / f"{cfg}.jsonl")[0]
+        line = line | {"split": "embedded/ci", "config_hash": job.config_hash if good else "x"}
+        with RF.ResultWriter(run / "oracle" / f"{cfg}.jsonl") as w:
+            w.write(line)
+    written, problems = write_configs(run)
+    assert written == [run / "oracle" / "baseline.config.yaml"]
+    assert len(problems) == 1 and "term.jsonl: field 'config_hash' is 'x'" in problems[0]
+    text = written[0].read_text()
+    assert 'config: "baseline"' in text and "use_term: false" in text
+    assert cli_provenance.main(["configs", "--results", str(run)]) == 1
