@@ -1,0 +1,57 @@
+"""``t2nav tables``: write Table I and Table II (Markdown + LaTeX) from result files.
+
+Example::
+
+    t2nav tables --results data/results/embedded_val --out results/tables
+
+reads ``<results>/<perception>/<config>.jsonl`` (or a flat ``<results>/<config>.jsonl``) for
+baseline, term, tslc and full (those present) and writes ``table1``, ``table2``,
+``stops_loops`` and ``module_effects`` as ``.md``, ``.tex`` and ``.json``, and ``params.json``.
+``--perception oracle|learned|both`` (default both: those present) picks the runs.
+
+Introduced in notebook 06.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from t2nav.agent.config import PERCEPTIONS
+from t2nav.core.paths import DATA_DIR
+from t2nav.evaluation.reporting.paper_tables import write_tables
+
+
+def main(argv: list[str]) -> int:
+    """Entry point of ``t2nav tables``; returns the exit code. Introduced in notebook 06."""
+    p = argparse.ArgumentParser(prog="t2nav tables", description=__doc__.splitlines()[0])
+    p.add_argument(
+        "--results",
+        default=str(DATA_DIR / "results" / "embedded_val"),
+        help="folder of <config>.jsonl files (default: the shipped default run)",
+    )
+    p.add_argument("--out", default=None, help="output folder (default: <results>/tables)")
+    p.add_argument("--dataset", default="embedded", help="dataset name printed in Table I")
+    p.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
+    p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    p.add_argument(
+        "--perception",
+        choices=(*PERCEPTIONS, "both"),
+        default="both",
+        help="runs to tabulate (default both: those present)",
+    )
+    p.add_argument("--print", action="store_true", help="also print the Markdown tables")
+    args = p.parse_args(argv)
+    out = Path(args.out) if args.out else Path(args.results) / "tables"
+    try:
+        chosen = None if args.perception == "both" else [args.perception]
+        paths = write_tables(args.results, out, args.dataset, args.resamples, args.seed, chosen)
+    except ValueError as exc:
+        print(f"t2nav tables: {exc}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path)
+        if args.print and path.suffix == ".md":
+            print(path.read_text(encoding="utf-8"))
+    return 0
