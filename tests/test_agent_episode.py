@@ -12,12 +12,17 @@ from t2nav.agent import ABLATIONS, Agent, AgentConfig, T2NavAgent, run_episode
 from t2nav.agent.log import STEP_PARTS
 from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation import metrics as M
+from t2nav.perception.config import EncoderConfig
 from t2nav.worlds.toyworld import two_room_world
 
 
 def agent(name="full", **kw):
     world, eps = two_room_world(**kw)
-    return T2NavAgent(AgentConfig.ablation(name, encoder="histogram"), world.config), world, eps
+    return (
+        T2NavAgent(AgentConfig.ablation(name, encoder=EncoderConfig("histogram")), world.config),
+        world,
+        eps,
+    )
 
 
 def test_protocol_and_success_in_toy_world():
@@ -120,19 +125,22 @@ def test_learned_perception_episode_without_the_id_pass():
     if importlib.util.find_spec("miniworld") is None:
         pytest.skip("MiniWorld is not installed (pip install miniworld, or ./setup.sh)")
     torch = pytest.importorskip("torch")  # before any GL context
+    from t2nav.perception.config import DetectorConfig
     from t2nav.perception.detectors import make_detector
     from t2nav.worlds.config import WorldConfig
     from t2nav.worlds.episodes import load_split
     from t2nav.worlds.minihouse import MiniHouseWorld
 
     try:
-        detector = make_detector("learned")
+        detector = make_detector(DetectorConfig("learned"))
     except (ValueError, TypeError) as exc:
         pytest.skip(f"no learned detector weights here ({exc})")
     assert torch is not None
     seen = []
 
     class Spy:
+        reads_ids = False
+
         def detect(self, rgb, depth, instance_ids):
             seen.append(instance_ids)
             return detector.detect(rgb, depth, instance_ids)
@@ -141,7 +149,9 @@ def test_learned_perception_episode_without_the_id_pass():
     world = MiniHouseWorld(wc, render_ids=False)
     try:
         ep = load_split(None, "ci").episodes[0]
-        cfg = AgentConfig.ablation("full", perception="learned", perception_interval_steps=1)
+        cfg = AgentConfig.ablation(
+            "full", detector=DetectorConfig("learned"), perception_interval_steps=1
+        )
         frames = []
         cb = lambda t, obs, a: frames.append((obs.instance_ids, obs.goal.instance_ids))  # noqa: E731
         out = run_episode(world, ep, T2NavAgent(cfg, wc, detector=Spy()), seed=0, callback=cb)
@@ -177,7 +187,9 @@ def test_perception_interval_skips_only_exploration_steps(interval):
     from t2nav.perception.detectors import OracleDetector
 
     world, eps = two_room_world()
-    cfg = AgentConfig.ablation("full", encoder="histogram", perception_interval_steps=interval)
+    cfg = AgentConfig.ablation(
+        "full", encoder=EncoderConfig("histogram"), perception_interval_steps=interval
+    )
     ref: list = []
     det = _Counting(ref)
     ag = T2NavAgent(cfg, world.config, detector=OracleDetector())

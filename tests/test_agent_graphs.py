@@ -15,8 +15,9 @@ from t2nav.graphs.relations import line_of_sight, viewer_relation
 from t2nav.graphs.scene_graph import ObjectNode, SceneGraph
 from t2nav.graphs.scores import context_agreement, feature_score
 from t2nav.mapping.occupancy import OccupancyMap
-from t2nav.perception.detectors import Detection, OracleDetector
+from t2nav.perception.detectors import OracleDetector
 from t2nav.perception.encoders import HistogramEncoder
+from t2nav.perception.types import Detection
 
 H, W = 60, 80
 K = intrinsics_for(H, W, 90.0)  # f = 40

@@ -12,6 +12,7 @@ from t2nav.agent import AgentConfig, T2NavAgent
 from t2nav.graphs.matching import MatchResult
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
+from t2nav.perception.config import EncoderConfig
 from t2nav.worlds.toyworld import two_room_world
 
 
@@ -79,7 +80,7 @@ def looping_trajectory(centre=(1.2, 0.0), radius=0.5, per_loop=16, n=56):
 
 def agent_on_hand_map(name):
     world, eps = two_room_world()
-    agent = T2NavAgent(AgentConfig.ablation(name, encoder="histogram"), world.config)
+    agent = T2NavAgent(AgentConfig.ablation(name, encoder=EncoderConfig("histogram")), world.config)
     agent.reset(world.reset(eps[0]), seed=0)
     return agent
 

@@ -14,10 +14,12 @@ from t2nav.agent.log import STEP_PARTS, TIMING_PARTS, rounded
 from t2nav.core.contracts import Action
 from t2nav.core.timing import PartTimer
 from t2nav.graphs.matching import best_candidate, stage_for
+from t2nav.mapping.config import MapConfig
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
 from t2nav.navigation.driving import FieldFollower, approach_ring
 from t2nav.navigation.planner import Planner
+from t2nav.perception.config import EncoderConfig
 from t2nav.worlds.config import WorldConfig
 
 
@@ -65,11 +67,11 @@ def test_decision_scores_use_beliefs_only_with_term():
 
 def test_agent_passes_the_configured_embodiment_on():
     wc = replace(WorldConfig(), agent_radius_m=0.15, turn_angle_deg=45.0, agent_height_m=1.0)
-    agent = T2NavAgent(AgentConfig(encoder="histogram"), wc)
+    agent = T2NavAgent(AgentConfig(encoder=EncoderConfig("histogram")), wc)
     assert agent.planner.hard_cells == 3  # 0.15 m / 0.05 m cells (default radius: 2)
     assert Planner().hard_cells == 2
     assert agent.planner.turns_per_revolution == 8
-    occ = OccupancyMap.for_world(wc, 0.05, 10.0)
+    occ = OccupancyMap.for_world(wc, MapConfig(cell_m=0.05, size_m=10.0))
     assert occ.obstacle_max_m == pytest.approx(1.3) and occ.camera_height_m == wc.camera_height_m
     assert OccupancyMap().obstacle_max_m == pytest.approx(1.18)
 

@@ -12,7 +12,9 @@ try:  # torch before any GL context (triton vs llvmpipe), when it is installed
 except ImportError:  # pragma: no cover - the core suite runs without torch
     torch = None
 
-from t2nav.perception.detectors import Detection, Detector, OracleDetector, make_detector
+from t2nav.perception.config import DetectorConfig
+from t2nav.perception.detectors import OracleDetector, make_detector
+from t2nav.perception.types import Detection, Detector
 
 
 def id_image():
@@ -60,14 +62,15 @@ def test_min_pixels_and_errors():
         OracleDetector(CATS).detect(None, None, None)
     with pytest.raises(ValueError, match="instance_ids"):
         OracleDetector(CATS).detect(None, None, np.zeros(5))
-    with pytest.raises(ValueError, match="detector 'groundingdino' is not available"):
-        make_detector("groundingdino")
-    assert isinstance(make_detector("oracle"), OracleDetector)
+    with pytest.raises(ValueError, match="DetectorConfig.name.*'groundingdino'"):
+        make_detector(DetectorConfig("groundingdino"))
+    assert isinstance(make_detector(DetectorConfig("oracle")), OracleDetector)
+    assert isinstance(make_detector(), OracleDetector) and OracleDetector.reads_ids
 
 
 def test_learned_detector_without_weights_names_the_file(tmp_path):
     with pytest.raises(ValueError, match=r"nowhere\.pt.*not found.*perception train"):
-        make_detector("learned", weights=tmp_path / "nowhere.pt")
+        make_detector(DetectorConfig("learned", weights=str(tmp_path / "nowhere.pt")))
 
 
 @pytest.mark.skipif(
@@ -85,8 +88,10 @@ def test_episode_with_learned_perception_and_no_id_pass():
     class Spy:
         """The shipped learned detector, recording what it is given."""
 
+        reads_ids = False
+
         def __init__(self):
-            self.inner = make_detector("learned", threads=1)
+            self.inner = make_detector(DetectorConfig("learned", threads=1))
 
         def detect(self, rgb, depth, instance_ids):
             seen.append(instance_ids)

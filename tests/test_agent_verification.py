@@ -10,14 +10,16 @@ import pytest
 from t2nav.agent import AgentConfig, T2NavAgent, run_episode
 from t2nav.core.contracts import Action
 from t2nav.graphs.scene_graph import ObjectNode
+from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.verification import Verifier, framing_turn, replay_threshold
-from t2nav.perception.detectors import Detection
+from t2nav.perception.config import DetectorConfig, EncoderConfig
+from t2nav.perception.types import Detection
 from t2nav.worlds.toyworld import two_room_world
 
 
 def toy(name="full", **overrides):
     world, eps = two_room_world()
-    cfg = AgentConfig.ablation(name, encoder="histogram", **overrides)
+    cfg = AgentConfig.ablation(name, encoder=EncoderConfig("histogram"), **overrides)
     return T2NavAgent(cfg, world.config), world, eps
 
 
@@ -67,7 +69,7 @@ def test_stop_follows_a_reencoded_close_view():
 
 
 def test_an_unreachable_verify_score_leaves_only_final_guesses():
-    ag, world, eps = toy("baseline", verify_score=1.01)
+    ag, world, eps = toy("baseline", navigator=NavigatorConfig(verify_score=1.01))
     out = run_episode(world, eps[0], ag, seed=0)
     log = out.agent
     assert all(not v.accepted or v.final_guess for v in log.verifications)
@@ -77,6 +79,8 @@ def test_an_unreachable_verify_score_leaves_only_final_guesses():
 
 class ColourKeyDetector:
     """A test detector that reads RGB only: pixels whose chromaticity matches a known colour."""
+
+    reads_ids = False
 
     def __init__(self, colours: dict[str, tuple[int, int, int]]) -> None:
         self.colours = colours
@@ -122,7 +126,10 @@ def test_episode_without_any_world_id(name):
     colours = {f"{o.category}#{o.oid}": o.color for o in world.objects}
     det = ColourKeyDetector(colours)
     cfg = AgentConfig.ablation(
-        name, encoder="histogram", perception="learned", perception_interval_steps=1
+        name,
+        encoder=EncoderConfig("histogram"),
+        detector=DetectorConfig("learned"),
+        perception_interval_steps=1,
     )
     ag = T2NavAgent(cfg, world.config, detector=det)
     out = run_episode(NoIdWorld(world), eps[0], ag, seed=0)
@@ -136,22 +143,29 @@ def test_verify_threshold_is_calibrated_per_perception():
     from t2nav.agent.config import VERIFY_SCORES
 
     assert AgentConfig().verify_threshold() == VERIFY_SCORES["oracle"]
-    assert AgentConfig(perception="learned").verify_threshold() == VERIFY_SCORES["learned"]
-    assert AgentConfig(perception="learned", verify_score=0.4).verify_threshold() == 0.4
+    learned = AgentConfig(detector=DetectorConfig("learned"))
+    assert learned.verify_threshold() == VERIFY_SCORES["learned"]
+    lower = learned.with_values({"navigator.verify_score": 0.4})
+    assert lower.verify_threshold() == 0.4
     assert set(VERIFY_SCORES) == {"oracle", "learned"}
 
 
 def test_config_checks_perception():
-    with pytest.raises(ValueError, match="perception"):
-        AgentConfig(perception="groundingdino")
+    with pytest.raises(ValueError, match="DetectorConfig.name"):
+        AgentConfig(detector=DetectorConfig("groundingdino"))
     with pytest.raises(TypeError):
-        AgentConfig(stop_score=0.5)  # replaced by verify_score
+        NavigatorConfig(stop_score=0.5)  # replaced by verify_score
+
+
+def _fields(cfg: AgentConfig) -> dict:
+    return {f.name: getattr(cfg, f.name) for f in dataclasses.fields(cfg)}
 
 
 def test_threshold_replay_is_exact():
     world, eps = two_room_world()
-    ref = T2NavAgent(AgentConfig.ablation("full", encoder="histogram", verify_score=float("inf")),
-                     world.config)  # fmt: skip
+    hist = AgentConfig(encoder=EncoderConfig("histogram"))
+    inf = hist.with_values({"navigator.verify_score": float("inf")})
+    ref = T2NavAgent(AgentConfig.ablation("full", **_fields(inf)), world.config)
     out = run_episode(world, eps[0], ref, seed=0)
     checks = [
         (t, s, fg, world.geodesic_distance_to_goal(out.positions[t]))
@@ -161,8 +175,8 @@ def test_threshold_replay_is_exact():
     scores = sorted({round(s, 3) for _, s, fg, _ in checks if not fg})
     for tau in [scores[0] - 0.01, scores[-1], 0.55]:
         t, kind, ok = replay_threshold(checks, tau)
-        ag = T2NavAgent(AgentConfig.ablation("full", encoder="histogram", verify_score=tau),
-                        world.config)  # fmt: skip
+        cfg = hist.with_values({"navigator.verify_score": tau})
+        ag = T2NavAgent(AgentConfig.ablation("full", **_fields(cfg)), world.config)
         o = run_episode(world, eps[0], ag, seed=0)
         n = len(o.actions) - int(o.stopped)
         assert o.actions[:n] == out.actions[:n]  # the same steps up to the stop

@@ -199,9 +199,9 @@ def test_holdout_calibration_sets_the_threshold(fast_run, tmp_path):
 
 
 def test_learned_detector_reads_rgb_only_and_evaluates(fast_run):
-    from t2nav.perception.detectors import Detection, Detector
     from t2nav.perception.learned.detector import LearnedDetector
     from t2nav.perception.learned.evaluate import evaluate_frames, format_report
+    from t2nav.perception.types import Detection, Detector
 
     _, frames, path, _ = fast_run
     det = LearnedDetector(path, threads=1, score_threshold=0.0, centre_threshold=-1.0)
@@ -262,48 +262,54 @@ class _Untouchable:
 
 def test_make_detector_errors_name_the_file(tmp_path, monkeypatch):
     from t2nav.data import Entry, save_registry, tree_sha256
-    from t2nav.perception import detectors
-    from t2nav.perception.detectors import LEARNED_ENTRY, LEARNED_WEIGHTS, make_detector
+    from t2nav.perception import config
+    from t2nav.perception.config import LEARNED_ENTRY, LEARNED_WEIGHTS, DetectorConfig
+    from t2nav.perception.detectors import make_detector
+
+    def learned(weights=None, threads=1):
+        w = None if weights is None else str(weights)
+        return make_detector(DetectorConfig("learned", weights=w, threads=threads))
 
     with pytest.raises(ValueError, match="missing.pt"):
-        make_detector("learned", weights=tmp_path / "missing.pt")
+        learned(tmp_path / "missing.pt")
     junk = tmp_path / "junk.pt"
     junk.write_bytes(b"not a checkpoint" * 10)
     with pytest.raises(ValueError, match="junk.pt"):
-        make_detector("learned", weights=junk)
+        learned(junk)
     foreign = tmp_path / "foreign.pt"
     torch.save({"format": "something-else"}, foreign)
     with pytest.raises(ValueError, match="foreign.pt.*not a learned-detector file"):
-        make_detector("learned", weights=foreign)
+        learned(foreign)
     # the default weights: resolved under DATA_DIR and checked against the registry
     data = tmp_path / "data"
     (data / "perception").mkdir(parents=True)
-    monkeypatch.setattr(detectors, "DATA_DIR", data)
+    monkeypatch.setattr(config, "DATA_DIR", data)
     with pytest.raises(ValueError, match="learned_lite0.pt.*not found"):
-        make_detector("learned")
+        learned()
     _export_untrained(data / LEARNED_WEIGHTS)
     digest, n = tree_sha256(data / "perception")
     save_registry([Entry(LEARNED_ENTRY, "perception", "0" * 64, n, "t2nav perception train", "x")],
                   data)  # fmt: skip
     with pytest.raises(ValueError, match="learned_lite0.pt.*checksum mismatch"):
-        make_detector("learned")
+        learned()
     save_registry([Entry(LEARNED_ENTRY, "perception", digest, n, "t2nav perception train", "x")],
                   data)  # fmt: skip
-    det = make_detector("learned", threads=1)
+    det = learned(threads=1)
     assert det.categories == ("chair", "table") and det.threads == 1
-    assert make_detector("oracle").__class__.__name__ == "OracleDetector"
+    assert make_detector(DetectorConfig("oracle")).__class__.__name__ == "OracleDetector"
 
 
 def test_shipped_weights_load_offline_read_rgb_only_and_are_deterministic(fast_run, monkeypatch):
     import socket
 
+    from t2nav.perception.config import DetectorConfig
     from t2nav.perception.detectors import make_detector
 
     def no_network(*args, **kwargs):
         raise AssertionError("the shipped detector tried to use the network")
 
     monkeypatch.setattr(socket.socket, "connect", no_network)
-    det = make_detector("learned", threads=1)  # data/perception/learned_lite0.pt, checksummed
+    det = make_detector(DetectorConfig("learned"))  # data/perception/learned_lite0.pt, checksummed
     assert det.weights.name == "learned_lite0.pt" and det.weights.stat().st_size <= 20e6
     assert {"chair", "table", "plant"} <= set(det.categories)
     frames = fast_run[1]  # renders of train houses: the shipped detector finds objects there
@@ -313,7 +319,7 @@ def test_shipped_weights_load_offline_read_rgb_only_and_are_deterministic(fast_r
     assert [d.score for d in eager] == pytest.approx([d.score for d in scripted], abs=1e-4)
     for da, db in zip(eager, scripted):
         assert (da.mask != db.mask).mean() < 1e-3
-    fresh = make_detector("learned", threads=1)
+    fresh = make_detector(DetectorConfig("learned"))
     fresh.detect(frames.rgb[0])
     found = 0
     for f in range(len(frames)):

@@ -21,7 +21,6 @@ import dataclasses
 import numpy as np
 
 from t2nav.agent.config import AgentConfig
-from t2nav.agent.detector import build_detector, reads_ids
 from t2nav.agent.log import STEP_PARTS, TIMING_PARTS, loop_event, new_log, step_record
 from t2nav.core.contracts import Action, Observation
 from t2nav.core.frames import intrinsics_for
@@ -34,6 +33,7 @@ from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
 from t2nav.navigation.navigator import Navigator
 from t2nav.navigation.planner import Planner
+from t2nav.perception.detectors import make_detector
 from t2nav.perception.encoders import make_encoder
 from t2nav.topology.detector import LoopDetector
 from t2nav.worlds.config import WorldConfig
@@ -48,10 +48,11 @@ class T2NavAgent:
     ----------
     config : AgentConfig
     world_config : WorldConfig, the embodiment (camera, motion, radius, step budget)
-    detector : Detector, optional (default from ``config.perception``,
-        :func:`t2nav.agent.detector.build_detector`); only an oracle detector is given the
-        world's id image and category table, any other sees RGB and depth only
-    encoder : Encoder, optional (default from ``config.encoder``; built once and reused)
+    detector : Detector, optional (default :func:`t2nav.perception.detectors.make_detector`
+        of ``config.detector``); only a detector whose ``reads_ids`` is True (the oracle) is
+        given the world's id image and category table, any other sees RGB and depth only
+    encoder : Encoder, optional (default :func:`t2nav.perception.encoders.make_encoder` of
+        ``config.encoder``; built once and reused)
 
     Attributes (after :meth:`reset`)
     --------------------------------
@@ -69,14 +70,19 @@ class T2NavAgent:
     ) -> None:
         self.config = config if config is not None else AgentConfig()
         self.world_config = world_config if world_config is not None else WorldConfig()
-        self.detector = detector if detector is not None else build_detector(self.config)
-        self.reads_ids = reads_ids(self.detector)
+        self.detector = detector if detector is not None else make_detector(self.config.detector)
+        if not isinstance(getattr(self.detector, "reads_ids", None), bool):
+            raise ValueError(
+                f"T2NavAgent: detector {type(self.detector).__name__} has no bool 'reads_ids' "
+                "(the t2nav.perception.types.Detector protocol)"
+            )
+        self.reads_ids = self.detector.reads_ids
         self.encoder = encoder if encoder is not None else make_encoder(self.config.encoder)
-        wc = self.world_config
+        wc, nav = self.world_config, self.config.navigator
         self.planner = Planner(
-            cell_m=self.config.map_cell_m,
-            plan_factor=self.config.plan_factor,
-            inflate_m=self.config.inflate_m,
+            cell_m=self.config.map.cell_m,
+            plan_factor=nav.plan_factor,
+            inflate_m=nav.inflate_m,
             turn_angle_deg=wc.turn_angle_deg,
             forward_step_m=wc.forward_step_m,
             agent_radius_m=wc.agent_radius_m,
@@ -99,14 +105,15 @@ class T2NavAgent:
         else:  # learned perception: no world id reaches the detector
             goal = dataclasses.replace(goal, instance_ids=None)
         self.timer = PartTimer(TIMING_PARTS)
-        self.occ = OccupancyMap.for_world(wc, cfg.map_cell_m, cfg.map_size_m)
+        self.occ = OccupancyMap.for_world(wc, cfg.map)
         self.sg = SceneGraph()
         self.beliefs = CandidateBeliefs(cfg.use_term, cfg.term)
         self.loops = LoopDetector(cfg.tslc) if cfg.use_tslc else None
         with self.timer.part("goal_graph"):
             self.goal_graph = build_goal_graph(goal, self.detector, self.encoder)
         self.navigator = Navigator(
-            cfg,
+            cfg.navigator_config(),
+            cfg.matching,
             self.planner,
             self.occ,
             self.sg,
@@ -118,7 +125,7 @@ class T2NavAgent:
         )
         self.t = 0
         self._K: tuple | None = None
-        encoder = getattr(self.encoder, "name", str(cfg.encoder))
+        encoder = getattr(self.encoder, "name", cfg.encoder.name)
         goal_s = self.timer.totals["goal_graph"]
         self.log = new_log(cfg, encoder, seed, self.goal_graph.to_dict(), goal_s)
 
@@ -158,8 +165,7 @@ class T2NavAgent:
                 self.occ,
                 pose,
                 self.navigator.rejected,
-                full_score=self.config.full_score,
-                **self.config.scoring_kwargs(),
+                config=self.config.matching,
             )
         with part("memory"):
             scores = self._decision_scores(seen, m, step)
@@ -167,7 +173,7 @@ class T2NavAgent:
             loop = self.update_loops(pose, step)
         with part("decision"):
             d = self.navigator.decide(step, pose, scores, m)
-        stage = stage_for(m.overlap, scores, self.config.full_score)
+        stage = stage_for(m.overlap, scores, self.config.matching.full_score)
         rec = step_record(
             step,
             pose,

@@ -1,10 +1,26 @@
-"""Agent configuration, including the ablation switches."""
+"""Agent configuration: the boxes' own configs composed, and the ablation switches.
+
+Each box owns a frozen config next to its code (:class:`~t2nav.perception.config.DetectorConfig`,
+:class:`~t2nav.perception.config.EncoderConfig`, :class:`~t2nav.mapping.config.MapConfig`,
+:class:`~t2nav.graphs.config.MatchingConfig`, :class:`~t2nav.navigation.config.NavigatorConfig`,
+:class:`~t2nav.memory.config.TeRMConfig`, :class:`~t2nav.topology.config.TSLCConfig`);
+:class:`AgentConfig` composes them, as habitat-lab composes its structured configs. The
+canonical form of the shipped configurations (what ``config_hash`` hashes) is kept by
+:meth:`AgentConfig.canonical_view` (:mod:`t2nav.agent.canonical`).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
 
+from t2nav.agent.canonical import canonical_view
+from t2nav.graphs.config import MatchingConfig
+from t2nav.mapping.config import MapConfig
 from t2nav.memory.config import TeRMConfig
+from t2nav.navigation.config import NavigatorConfig
+from t2nav.perception.config import DetectorConfig, EncoderConfig
 from t2nav.topology.config import TSLCConfig
 
 #: The four configurations of the paper's Table II, by name.
@@ -40,120 +56,134 @@ VERIFY_SCORES = {"oracle": 0.725, "learned": 0.625}
 #: on train (:data:`CALIBRATION_RUNS`: chosen on the two perceptions' pooled counts).
 AGENT_TSLC = TSLCConfig(reduction="epsnet", min_features=1, exclude_recent_signatures=6)
 
-
-#: Kinds of perception the agent runs (:attr:`AgentConfig.perception`).
-PERCEPTIONS = ("oracle", "learned")
+#: The composed configs of :class:`AgentConfig`: field name -> its config class.
+SECTIONS = {
+    "detector": DetectorConfig,
+    "encoder": EncoderConfig,
+    "map": MapConfig,
+    "matching": MatchingConfig,
+    "navigator": NavigatorConfig,
+    "term": TeRMConfig,
+    "tslc": TSLCConfig,
+}
 
 
 @dataclass(frozen=True)
 class AgentConfig:
-    """Settings of the T²-Nav agent.
+    """Settings of the T²-Nav agent: the boxes' configs and the ablation switches.
 
     ``use_term`` and ``use_tslc`` are the ablation switches: both off is the UniGoal-like
     baseline, both on is full T²-Nav. Every other field is shared by all four
     configurations so that they differ only by the modules under test.
 
-    Where each value comes from (the tag after each field): **design** (a choice of the kit,
-    reasoned in the module that uses it, never fitted), **paper** (stated by the paper),
-    **ci** (set once by looking at the ``ci`` split's episodes) or **train** (set by
-    ``t2nav calibrate`` on the ``train`` split). Nothing is ever set on ``val``.
+    Where each value comes from (the tag after each field of every box's config): **design**
+    (a choice of the kit, reasoned in the module that uses it, never fitted), **paper**
+    (stated by the paper), **ci** (set once by looking at the ``ci`` split's episodes, see
+    :mod:`t2nav.graphs.config`) or **train** (set by ``t2nav calibrate`` on the ``train``
+    split). Nothing is ever set on ``val``.
 
-    The appearance / context weights and the approach threshold were set once by looking at
-    the final node scores of the ``ci`` split's 12 episodes (true instance against
-    same-category distractors: EfficientNet cosines overlap, 0.51-0.94 against 0.36-0.85,
-    chromaticity coefficients do not, >= 0.95 against <= 0.87, except for instances the
-    renderer makes look alike), never on ``val``. ``verify_score`` and the TSLC guards
-    (``tslc.min_features``, ``tslc.exclude_recent_signatures``) are set on train by
-    :mod:`t2nav.calibrate`, one run per perception (:data:`CALIBRATION_RUNS` names the runs
-    and their numbers); ``verify_score = None`` takes the value calibrated for ``perception``
-    (:meth:`verify_threshold`).
-    ``tslc`` uses the eps-net reduction of the cumulative trajectory (about 96% of exact
-    decisions, a few ms per signature instead of up to 200 ms at 500 poses).
+    ``navigator.verify_score`` and the TSLC guards (``tslc.min_features``,
+    ``tslc.exclude_recent_signatures``) are set on train by :mod:`t2nav.calibrate`, one run
+    per perception (:data:`CALIBRATION_RUNS` names the runs and their numbers);
+    ``navigator.verify_score = None`` takes the value calibrated for ``detector.name``
+    (:meth:`verify_threshold`). ``tslc`` uses the eps-net reduction of the cumulative
+    trajectory (about 96% of exact decisions, a few ms per signature instead of up to 200 ms
+    at 500 poses).
 
     Introduced in notebook 05.
     """
 
     use_term: bool = True  # design: ablation switch
     use_tslc: bool = True  # design: ablation switch
-    map_cell_m: float = 0.05  # design: global top-down grid resolution
-    map_size_m: float = 36.0  # design: side of the square global map
-    encoder: str = "efficientnet-lite0"  # design; or "openclip:<arch>:<tag or .pt path>"
-    # --- perception (design): "oracle" = masks + labels from the world's id image (an upper
-    # bound), "learned" = the kit's trained detector on RGB only (no world id is read)
-    perception: str = "oracle"  # design: one of PERCEPTIONS
-    detector_weights: str | None = None  # design: None = the shipped learned_lite0.pt
-    detector_threads: int = 1  # design: torch threads of the learned detector per call
+    # perception (design): detector.name is the perception ("oracle" or "learned")
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    encoder: EncoderConfig = field(default_factory=EncoderConfig)
     # design: detect + update the scene graph every this many steps while exploring (UniGoal
     # updates its scene graph every 2 steps); every step while a candidate is targeted
     perception_interval_steps: int = 2
+    map: MapConfig = field(default_factory=MapConfig)  # design
+    matching: MatchingConfig = field(default_factory=MatchingConfig)  # ci + design
+    navigator: NavigatorConfig = field(default_factory=NavigatorConfig)  # design + ci + train
     term: TeRMConfig = field(default_factory=TeRMConfig)  # paper + design (memory.config)
     tslc: TSLCConfig = AGENT_TSLC  # paper + design + train (guards, CALIBRATION_RUNS)
-    # --- mapping, planning (design; shared by all four configurations)
-    inflate_m: float = 0.15  # design: cells closer to obstacles cost 4x (radius blocks)
-    plan_factor: int = 2  # design: planning cells are plan_factor x map_cell_m (10 cm)
-    init_spin: bool = True  # design: look around (one full turn) before moving
-    replan_interval_steps: int = 4  # design: recompute the distance field this often
-    frontier_interval_steps: int = 10  # design: re-select the exploration frontier this often
-    frontier_min_cells: int = 8  # design: smaller frontier clusters (under 0.4 m) are noise
-    # --- matching
-    w_feature: float = 0.7  # ci: weight of appearance (vs context) in a candidate's score
-    cos_lo: float = 0.5  # ci: cosine mapped to feature score 0
-    cos_hi: float = 0.9  # ci: cosine mapped to feature score 1
-    w_colour: float = 0.7  # ci: weight of the chromaticity histogram in the appearance
-    colour_lo: float = 0.85  # ci: Bhattacharyya coefficient mapped to colour score 0
-    colour_hi: float = 0.95  # ci: ... and to colour score 1
-    context_radius_m: float = 2.5  # design: goal-context objects are looked for this close
-    full_score: float = 0.55  # ci: stage "full" from this score / belief on
-    # --- approach, verification and stop (t2nav.navigation.verification)
-    approach_score: float = 0.3  # ci: candidates at or above this are approached
-    verify_score: float | None = None  # train: None = VERIFY_SCORES[perception]
-    verify_max_turns: int = 3  # design: turns spent centring the candidate before judging
-    switch_margin: float = 0.15  # ci: another candidate must lead by this to switch target
-    stop_distance_m: float = 0.8  # design: verify / stop within this distance of the object
-    approach_budget_steps: int = 150  # design: give up a candidate not reached by then
-    final_guess_frac: float = 0.8  # design: after this fraction of max_steps, best seen
-    # --- TSLC response (design)
-    blacklist_radius_m: float = 2.0  # design: region around the matched earlier position
-    blacklist_steps: int = 60  # design: how long a loop region stays blacklisted
 
     def __post_init__(self) -> None:
-        if self.perception not in PERCEPTIONS:
-            raise ValueError(
-                f"AgentConfig.perception must be one of {PERCEPTIONS}, got {self.perception!r}"
-            )
-        if int(self.detector_threads) < 1:
-            raise ValueError(
-                f"AgentConfig.detector_threads must be >= 1, got {self.detector_threads!r}"
-            )
         if int(self.perception_interval_steps) < 1:
             raise ValueError(
                 "AgentConfig.perception_interval_steps must be >= 1, got "
                 f"{self.perception_interval_steps!r}"
             )
-        if int(self.verify_max_turns) < 0:
-            raise ValueError(
-                f"AgentConfig.verify_max_turns must be >= 0, got {self.verify_max_turns!r}"
-            )
+        for name, want in SECTIONS.items():
+            if not isinstance(getattr(self, name), want):
+                raise ValueError(
+                    f"AgentConfig.{name} must be a {want.__name__}, got {getattr(self, name)!r}"
+                )
 
     def verify_threshold(self) -> float:
-        """``verify_score``, or the train-calibrated value of ``perception`` when it is None."""
-        return VERIFY_SCORES[self.perception] if self.verify_score is None else self.verify_score
+        """``navigator.verify_score``, or the train-calibrated value of the perception when it
+        is None (:data:`VERIFY_SCORES`)."""
+        if self.navigator.verify_score is not None:
+            return self.navigator.verify_score
+        if self.detector.name not in VERIFY_SCORES:
+            raise ValueError(
+                f"AgentConfig.navigator.verify_score is None and perception "
+                f"{self.detector.name!r} has no calibrated value (VERIFY_SCORES: "
+                f"{sorted(VERIFY_SCORES)}); set navigator.verify_score"
+            )
+        return VERIFY_SCORES[self.detector.name]
 
-    def scoring_kwargs(self) -> dict:
-        """Keyword arguments of :func:`t2nav.graphs.matching.match` and ``candidate_scores``."""
-        return {
-            "w_feature": self.w_feature,
-            "cos_lo": self.cos_lo,
-            "cos_hi": self.cos_hi,
-            "radius_m": self.context_radius_m,
-            "w_colour": self.w_colour,
-            "colour_lo": self.colour_lo,
-            "colour_hi": self.colour_hi,
-        }
+    def navigator_config(self) -> NavigatorConfig:
+        """:attr:`navigator` with ``verify_score`` resolved (:meth:`verify_threshold`)."""
+        return replace(self.navigator, verify_score=self.verify_threshold())
+
+    def with_values(self, values: Mapping[str, Any]) -> AgentConfig:
+        """A copy with ``values`` set: top-level names (``use_term``) or dotted
+        ``section.field`` names (``navigator.verify_score``, ``detector.name``).
+
+        Raises
+        ------
+        ValueError
+            An unknown section or field (the message names it).
+        """
+        top: dict[str, Any] = {}
+        nested: dict[str, dict[str, Any]] = {}
+        for key, value in values.items():
+            section, dot, name = key.partition(".")
+            if not dot:
+                top[key] = value
+            elif section in SECTIONS:
+                nested.setdefault(section, {})[name] = value
+            else:
+                raise ValueError(f"AgentConfig has no section {section!r} (in {key!r})")
+        known = {f.name for f in fields(self)}
+        for key in list(top) + list(nested):
+            if key not in known:
+                raise ValueError(
+                    f"AgentConfig has no field {key!r}: expected one of {sorted(known)}"
+                )
+        for section, changes in nested.items():
+            sub = top.get(section, getattr(self, section))
+            names = {f.name for f in fields(sub)}
+            bad = sorted(set(changes) - names)
+            if bad:
+                raise ValueError(
+                    f"{type(sub).__name__} has no field {section}.{bad[0]}: expected one of "
+                    f"{sorted(names)}"
+                )
+            top[section] = replace(sub, **changes)
+        return replace(self, **top)
+
+    def canonical_view(self) -> dict[str, Any]:
+        """The flat canonical dict ``config_hash`` hashes: the shipped configurations hash as
+        they did before the configs were nested (:func:`t2nav.agent.canonical.canonical_view`)."""
+        return canonical_view(self)
 
     @classmethod
     def ablation(cls, name: str, **overrides) -> AgentConfig:
-        """Return the configuration ``name`` in :data:`ABLATIONS` (baseline, term, tslc, full)."""
+        """Return the configuration ``name`` in :data:`ABLATIONS` (baseline, term, tslc, full).
+
+        ``overrides`` are :class:`AgentConfig` fields (``detector=DetectorConfig("learned")``).
+        """
         if name not in ABLATIONS:
             raise ValueError(f"unknown ablation {name!r}; expected one of {ABLATIONS}")
         base = cls(**overrides)

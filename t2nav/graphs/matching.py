@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.scores import candidate_scores
 
 __all__ = ["MatchResult", "best_candidate", "match", "stage_for"]
@@ -87,8 +88,7 @@ def match(
     view_pose=None,
     rejected=(),
     beliefs=None,
-    full_score: float = 0.6,
-    **kw,
+    config: MatchingConfig | None = None,
 ) -> MatchResult:
     """Stage, overlap and candidate scores of the scene graph against the goal graph.
 
@@ -101,13 +101,15 @@ def match(
     rejected : node ids already verified as wrong
     beliefs : dict node_id -> belief, optional; when given the stage is decided on beliefs
         (TeRM) instead of the instantaneous scores
-    full_score : float, score (or belief) at which the stage is ``full``
+    config : MatchingConfig, optional (default ``MatchingConfig()``): the candidate scores
+        and ``full_score``, the score (or belief) at which the stage is ``full``
 
     Introduced in notebook 05.
     """
+    cfg = config if config is not None else MatchingConfig()
     if goal_graph.label is None:
         return MatchResult("none", 0.0, 0.0, 0.0)
-    cand = candidate_scores(goal_graph, sg, occ, view_pose, rejected, **kw)
+    cand = candidate_scores(goal_graph, sg, occ, view_pose, rejected, cfg)
     labels = sg.labels()
     n_nodes = 1 + len(goal_graph.context)
     matched_nodes = (1 if cand else 0) + sum(1 for c in goal_graph.context if c.label in labels)
@@ -124,7 +126,7 @@ def match(
     scores = {k: v[0] for k, v in cand.items()}
     decide = scores if beliefs is None else {k: beliefs.get(k, v) for k, v in scores.items()}
     best = best_candidate(decide)
-    stage = stage_for(overlap, decide, full_score)
+    stage = stage_for(overlap, decide, cfg.full_score)
     ev_xy, ev_w = [], []
     ctx_labels = set(goal_graph.context_labels())
     for n in sg.nodes.values():

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.relations import line_of_sight, relation_holds
 
 __all__ = ["candidate_scores", "context_agreement", "feature_score", "ramp"]
@@ -36,19 +37,19 @@ def ramp(cos: float, lo: float, hi: float) -> float:
 def feature_score(
     goal_feature,
     node_feature,
-    cos_lo: float = 0.5,
-    cos_hi: float = 0.9,
+    cos_lo: float = MatchingConfig.cos_lo,
+    cos_hi: float = MatchingConfig.cos_hi,
     goal_colour=None,
     node_colour=None,
-    w_colour: float = 0.0,
-    colour_lo: float = 0.5,
-    colour_hi: float = 0.9,
+    w_colour: float = MatchingConfig.w_colour,
+    colour_lo: float = MatchingConfig.colour_lo,
+    colour_hi: float = MatchingConfig.colour_hi,
 ) -> float:
     """Appearance score in [0, 1]; 0.5 without features.
 
     ``(1 - w_colour) * ramp(cos_feature) + w_colour * ramp(cos_colour)`` where ``ramp`` maps
     a cosine linearly from ``[lo, hi]`` to [0, 1] (clipped); without colour descriptors the
-    feature term alone.
+    feature term alone. Defaults are :class:`~t2nav.graphs.config.MatchingConfig`'s.
 
     Introduced in notebook 05.
     """
@@ -67,7 +68,7 @@ def context_agreement(
     node,
     occ=None,
     view_pose=None,
-    radius_m: float = 2.5,
+    radius_m: float = MatchingConfig.context_radius_m,
     return_contradiction: bool = False,
 ):
     """Context agreement in [0, 1] of scene node ``node`` with the goal's context nodes.
@@ -125,15 +126,12 @@ def candidate_scores(
     occ,
     view_pose,
     rejected=(),
-    w_feature: float = 0.6,
-    cos_lo: float = 0.5,
-    cos_hi: float = 0.9,
-    radius_m: float = 2.5,
-    w_colour: float = 0.0,
-    colour_lo: float = 0.5,
-    colour_hi: float = 0.9,
+    config: MatchingConfig | None = None,
 ):
     """Scores of every non-rejected scene node with the goal label.
+
+    ``config`` (default :class:`~t2nav.graphs.config.MatchingConfig`) gives the weights, the
+    ramps and the context radius.
 
     Returns
     -------
@@ -141,6 +139,7 @@ def candidate_scores(
 
     Introduced in notebook 05.
     """
+    cfg = config if config is not None else MatchingConfig()
     out = {}
     if goal_graph.label is None:
         return out
@@ -150,15 +149,16 @@ def candidate_scores(
         f = feature_score(
             goal_graph.feature,
             node.feature,
-            cos_lo,
-            cos_hi,
+            cfg.cos_lo,
+            cfg.cos_hi,
             getattr(goal_graph, "colour", None),
             node.colour,
-            w_colour,
-            colour_lo,
-            colour_hi,
+            cfg.w_colour,
+            cfg.colour_lo,
+            cfg.colour_hi,
         )
+        radius_m = cfg.context_radius_m
         c, used, bad = context_agreement(goal_graph, sg, node, occ, view_pose, radius_m, True)
-        score = w_feature * f + (1.0 - w_feature) * c
+        score = cfg.w_feature * f + (1.0 - cfg.w_feature) * c
         out[node.node_id] = (score * (0.5 if bad else 1.0), f, c, used)
     return out

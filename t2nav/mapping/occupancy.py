@@ -32,6 +32,7 @@ import numpy as np
 from skimage.draw import polygon as draw_polygon
 
 from t2nav.core.frames import camera_points, to_episode_frame
+from t2nav.mapping.config import MapConfig
 from t2nav.worlds.config import WorldConfig
 
 __all__ = ["OBSTACLE_HEADROOM_M", "OccupancyMap"]
@@ -59,7 +60,8 @@ class OccupancyMap:
     explored : (N, N) bool, cells seen (free or obstacle)
     free_seen : (N, N) bool, cells seen free at least once (``free`` removes obstacles)
 
-    The camera and embodiment defaults are :class:`~t2nav.worlds.config.WorldConfig`'s;
+    The grid defaults are :class:`~t2nav.mapping.config.MapConfig`'s, the camera and
+    embodiment defaults :class:`~t2nav.worlds.config.WorldConfig`'s;
     :meth:`for_world` builds the map of a configured world.
 
     Introduced in notebook 05.
@@ -67,8 +69,8 @@ class OccupancyMap:
 
     def __init__(
         self,
-        cell_m: float = 0.05,
-        size_m: float = 36.0,
+        cell_m: float = MapConfig.cell_m,
+        size_m: float = MapConfig.size_m,
         camera_height_m: float = WorldConfig.camera_height_m,
         obstacle_min_m: float = 0.05,
         obstacle_max_m: float | None = None,
@@ -99,16 +101,16 @@ class OccupancyMap:
         self.free_seen = np.zeros((self.n, self.n), dtype=bool)
 
     @classmethod
-    def for_world(cls, world_config: WorldConfig, cell_m: float, size_m: float) -> OccupancyMap:
+    def for_world(cls, world_config: WorldConfig, config: MapConfig | None = None) -> OccupancyMap:
         """The map of an agent in a world of ``world_config`` (camera height, agent height, depth
-        range), with ``cell_m`` cells over a ``size_m`` square (metres).
+        range), with the grid of ``config`` (default :class:`~t2nav.mapping.config.MapConfig`).
 
         Introduced in notebook 05.
         """
-        wc = world_config
+        wc, cfg = world_config, config if config is not None else MapConfig()
         return cls(
-            cell_m=cell_m,
-            size_m=size_m,
+            cell_m=cfg.cell_m,
+            size_m=cfg.size_m,
             camera_height_m=wc.camera_height_m,
             obstacle_max_m=wc.agent_height_m + OBSTACLE_HEADROOM_M,
             depth_max_m=wc.depth_max_m,

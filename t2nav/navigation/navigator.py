@@ -37,13 +37,14 @@ Introduced in notebook 05.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from t2nav.core.contracts import Action
 from t2nav.core.record import Verification
+from t2nav.core.registry import lookup
 from t2nav.core.timing import PartTimer
+from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.goal_graph import GoalGraph
 from t2nav.graphs.matching import best_candidate
 from t2nav.graphs.relations import bearing
@@ -52,6 +53,7 @@ from t2nav.graphs.scores import candidate_scores
 from t2nav.mapping.frontiers import Blacklist
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
+from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.driving import FieldFollower, approach_ring
 from t2nav.navigation.exploration import FrontierExplorer
 from t2nav.navigation.planner import Planner
@@ -87,8 +89,9 @@ class Navigator:
 
     Parameters
     ----------
-    config : the agent's settings (:class:`t2nav.agent.config.AgentConfig`: approach, verify
-        and switch thresholds, budgets, frontier and blacklist settings, ``scoring_kwargs()``)
+    config : NavigatorConfig, approach, verify and switch thresholds, budgets, frontier,
+        planning and loop-response settings; its ``verify_score`` resolved (not None)
+    matching : MatchingConfig, the candidate scores of the final guess
     planner : Planner, distance fields and the local policy
     occ, sg, beliefs, goal_graph : the episode's occupancy map, scene graph, candidate beliefs
         and goal graph (read, never written)
@@ -102,6 +105,7 @@ class Navigator:
     rejected : set of int, candidates verified as wrong or given up
     final_guess : bool, the agent is on its final guess
     blacklist : Blacklist, TSLC's loop regions
+    loop_response : LoopResponse, what a loop detection does (``config.loop_response``)
     explorer : FrontierExplorer, the exploration frontier
     driver : FieldFollower, the distance field toward the sub-goal and the escape turn
     verifier : Verifier, the framing and judging of the target before STOP
@@ -111,7 +115,8 @@ class Navigator:
 
     def __init__(
         self,
-        config: Any,
+        config: NavigatorConfig,
+        matching: MatchingConfig,
         planner: Planner,
         occ: OccupancyMap,
         sg: SceneGraph,
@@ -121,13 +126,20 @@ class Navigator:
         seed: int = 0,
         timer: PartTimer | None = None,
     ) -> None:
+        if config.verify_score is None:
+            raise ValueError(
+                "Navigator: NavigatorConfig.verify_score is None; resolve the perception's "
+                "calibrated value first (AgentConfig.navigator_config())"
+            )
         self.config = config
+        self.matching = matching
         self.planner = planner
         self.occ, self.sg, self.beliefs, self.goal_graph = occ, sg, beliefs, goal_graph
         self.max_steps = int(max_steps)
         self.timer = timer if timer is not None else PartTimer()
         self.full_turn = planner.turns_per_revolution
         self.blacklist = Blacklist()
+        self.loop_response = lookup("loop_response", config.loop_response)(config)
         self.explorer = FrontierExplorer(
             planner, config.frontier_min_cells, config.frontier_interval_steps
         )
@@ -140,7 +152,7 @@ class Navigator:
         self.driver = FieldFollower(
             planner, config.replan_interval_steps, config.inflate_m, seed=seed
         )
-        self.verifier = Verifier(config.verify_threshold(), config.verify_max_turns)
+        self.verifier = Verifier(config.verify_score, config.verify_max_turns)
 
     # ------------------------------------------------------------------ events
     def bumped(self, collided: bool) -> bool:
@@ -151,10 +163,9 @@ class Navigator:
         return False
 
     def on_loop(self, matched_xy: np.ndarray, step: int) -> None:
-        """TSLC's response to a loop detection at ``step``: blacklist the matched region."""
-        cfg = self.config
-        self.blacklist.add(matched_xy, cfg.blacklist_radius_m, step + cfg.blacklist_steps)
-        self.explorer.reselect_now()
+        """TSLC's response to a loop detection at ``step`` (by default: blacklist the matched
+        region, :mod:`t2nav.navigation.loop_responses`)."""
+        self.loop_response.respond(matched_xy, step, self.blacklist, self.explorer)
 
     def verification_view(self, pose: np.ndarray, step: int) -> int | None:
         """The target whose current view is to be re-encoded for judging, or None.
@@ -291,16 +302,13 @@ class Navigator:
 
         Used when no frontier is left or ``final_guess_frac`` of the step budget is spent.
         """
-        cfg = self.config
         if self.goal_graph.label is None:
             return None
-        all_scores = candidate_scores(
-            self.goal_graph, self.sg, self.occ, pose, (), **cfg.scoring_kwargs()
-        )
+        all_scores = candidate_scores(self.goal_graph, self.sg, self.occ, pose, (), self.matching)
         if not all_scores:
             return None
         best = {k: max(v[0], self.reject_scores.get(k, 0.0)) for k, v in all_scores.items()}
-        if cfg.use_term:
+        if self.beliefs.use_term:
             best = {k: max(v, self.beliefs.belief(k, 0.0)) for k, v in best.items()}
         self.final_guess = True
         self.target = best_candidate(best)

@@ -41,6 +41,8 @@ from skimage.graph import MCP_Geometric
 
 from t2nav.core.contracts import Action
 from t2nav.core.frames import wrap_angle
+from t2nav.mapping.config import MapConfig
+from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.distance_field import DistanceField, disk, nearest_open
 from t2nav.worlds.config import WorldConfig
 
@@ -62,17 +64,18 @@ class Planner:
     agent_radius_m : float, obstacles dilated by this block (m)
     soft_cost : float, cost factor of cells within ``inflate_m`` of an obstacle
 
-    Defaults of the embodiment (motion, radius) are :class:`~t2nav.worlds.config.WorldConfig`'s;
-    the agent passes its configured values.
+    Defaults of the embodiment (motion, radius) are :class:`~t2nav.worlds.config.WorldConfig`'s,
+    of the grid :class:`~t2nav.mapping.config.MapConfig`'s and of the planning
+    :class:`~t2nav.navigation.config.NavigatorConfig`'s; the agent passes its configured values.
 
     Introduced in notebook 05.
     """
 
     def __init__(
         self,
-        cell_m: float = 0.05,
-        plan_factor: int = 2,
-        inflate_m: float = 0.15,
+        cell_m: float = MapConfig.cell_m,
+        plan_factor: int = NavigatorConfig.plan_factor,
+        inflate_m: float = NavigatorConfig.inflate_m,
         unknown_cost: float = 2.0,
         turn_angle_deg: float = WorldConfig.turn_angle_deg,
         forward_step_m: float = WorldConfig.forward_step_m,

@@ -36,13 +36,19 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from t2nav.core.registry import lookup
+from t2nav.perception.config import EncoderConfig
+
 __all__ = [
     "EfficientNetLite0Encoder",
     "colour_descriptor",
     "Encoder",
     "HistogramEncoder",
     "OpenCLIPEncoder",
+    "efficientnet_lite0_encoder",
+    "histogram_encoder",
     "make_encoder",
+    "openclip_encoder",
     "masked_crop",
 ]
 
@@ -283,25 +289,36 @@ class OpenCLIPEncoder(_TorchEncoder):
         return self.model.encode_image(x)
 
 
-def make_encoder(name: str) -> Encoder:
-    """The encoder named by ``AgentConfig.encoder``.
+def efficientnet_lite0_encoder(config: EncoderConfig) -> EfficientNetLite0Encoder:
+    """The registered ``"efficientnet-lite0"`` encoder. Introduced in notebook 04."""
+    return EfficientNetLite0Encoder()
+
+
+def histogram_encoder(config: EncoderConfig) -> HistogramEncoder:
+    """The registered ``"histogram"`` encoder (a test stand-in). Introduced in notebook 04."""
+    return HistogramEncoder()
+
+
+def openclip_encoder(config: EncoderConfig) -> OpenCLIPEncoder:
+    """The registered ``"openclip"`` encoder of ``"openclip:<arch>:<tag or path>"``.
+
+    Introduced in notebook 04.
+    """
+    parts = config.name.split(":", 2)
+    if len(parts) != 3 or not parts[1] or not parts[2]:
+        raise ValueError(
+            f"EncoderConfig.name {config.name!r} must read "
+            "'openclip:<arch>:<pretrained tag or path>'"
+        )
+    return OpenCLIPEncoder(parts[1], parts[2])
+
+
+def make_encoder(config: EncoderConfig | None = None) -> Encoder:
+    """The encoder registered as ``config.kind`` (default :class:`EncoderConfig`), built.
 
     ``"efficientnet-lite0"``, ``"histogram"`` or ``"openclip:<arch>:<tag or path>"``.
 
     Introduced in notebook 04.
     """
-    if name == "efficientnet-lite0":
-        return EfficientNetLite0Encoder()
-    if name == "histogram":
-        return HistogramEncoder()
-    if name.startswith("openclip:"):
-        parts = name.split(":", 2)
-        if len(parts) != 3 or not parts[1] or not parts[2]:
-            raise ValueError(
-                f"AgentConfig.encoder {name!r} must read 'openclip:<arch>:<pretrained tag or path>'"
-            )
-        return OpenCLIPEncoder(parts[1], parts[2])
-    raise ValueError(
-        f"AgentConfig.encoder {name!r} is unknown; expected 'efficientnet-lite0', 'histogram' "
-        "or 'openclip:<arch>:<pretrained tag or .pt path>'"
-    )
+    config = config if config is not None else EncoderConfig()
+    return lookup("encoder", config.kind)(config)

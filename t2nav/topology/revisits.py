@@ -14,7 +14,7 @@ dithering on the spot from "revisiting" its own recent past.
 
 A detector decides only at signature steps; the decision at step ``t`` is scored against
 the revisits since the previous decision, ``(t - window, t]`` (:func:`decision_labels`, with
-``window`` = the signature interval, 10 steps).
+``window`` = the signature interval ``TSLCConfig.interval_steps``, 10 steps).
 
 Introduced in notebook 03.
 """
@@ -23,9 +23,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from t2nav.topology.config import TSLCConfig
+
 __all__ = [
     "AWAY_M",
-    "DECISION_WINDOW_STEPS",
     "MIN_GAP_STEPS",
     "REVISIT_RADIUS_M",
     "decision_labels",
@@ -40,9 +41,6 @@ REVISIT_RADIUS_M = 1.0
 MIN_GAP_STEPS = 30
 #: In between, the agent was farther than this from the earlier place, metres.
 AWAY_M = 2.0
-#: A decision at step t is scored against the revisits of (t - window, t]: the signature
-#: interval of TSLC (10 steps).
-DECISION_WINDOW_STEPS = 10
 
 
 def true_revisits(
@@ -78,14 +76,15 @@ def true_revisits(
     return out
 
 
-def decision_labels(revisits, steps, window: int = DECISION_WINDOW_STEPS) -> np.ndarray:
+def decision_labels(revisits, steps, window: int = TSLCConfig.interval_steps) -> np.ndarray:
     """Ground truth of each decision: a revisit happened in ``(t - window, t]``.
 
     Parameters
     ----------
     revisits : (T,) bool array from :func:`true_revisits`
     steps : (n,) int array, the steps at which the detector decided
-    window : int, steps since the previous decision
+    window : int, steps since the previous decision (default the signature interval of
+        :class:`~t2nav.topology.config.TSLCConfig`)
 
     Returns
     -------

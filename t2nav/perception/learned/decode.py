@@ -1,4 +1,4 @@
-"""Head outputs to :class:`~t2nav.perception.detectors.Detection` s (Panoptic-DeepLab grouping).
+"""Head outputs to :class:`~t2nav.perception.types.Detection` s (Panoptic-DeepLab grouping).
 
 Steps, for one frame:
 
@@ -26,9 +26,9 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from t2nav.perception.detectors import Detection
 from t2nav.perception.learned.config import ModelConfig
 from t2nav.perception.learned.targets import STRIDE, upsample
+from t2nav.perception.types import Detection
 
 __all__ = ["decode", "find_centres"]
 

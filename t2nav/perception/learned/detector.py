@@ -1,4 +1,4 @@
-"""``LearnedDetector``: the trained network behind the :class:`~t2nav.perception.detectors.Detector`
+"""``LearnedDetector``: the trained network behind the :class:`~t2nav.perception.types.Detector`
 interface.
 
 It reads RGB only: ``depth`` and ``instance_ids`` are accepted for the interface and ignored
@@ -29,11 +29,12 @@ import numpy as np
 import torch
 
 from t2nav.core.paths import DATA_DIR
-from t2nav.perception.detectors import LEARNED_WEIGHTS, Detection
+from t2nav.perception.config import LEARNED_WEIGHTS, DetectorConfig
 from t2nav.perception.learned.decode import decode
 from t2nav.perception.learned.model import load_model, preprocess
+from t2nav.perception.types import Detection
 
-__all__ = ["DEFAULT_WEIGHTS", "MAX_SCRIPTED_SHAPES", "LearnedDetector"]
+__all__ = ["DEFAULT_WEIGHTS", "MAX_SCRIPTED_SHAPES", "LearnedDetector", "learned_detector"]
 
 #: Where the shipped weights live (written by ``t2nav perception train --preset full``).
 DEFAULT_WEIGHTS = Path(DATA_DIR) / LEARNED_WEIGHTS
@@ -64,6 +65,9 @@ class LearnedDetector:
 
     Introduced in notebook 04.
     """
+
+    #: RGB only: the agent gives it no world id (:class:`~t2nav.perception.types.Detector`).
+    reads_ids = False
 
     def __init__(self, weights=None, threads: int = 1, score_threshold=None,
                  centre_threshold=None, script: bool = True) -> None:  # fmt: skip
@@ -131,7 +135,7 @@ class LearnedDetector:
             torch.set_num_threads(prev)
 
     def detect(self, rgb, depth=None, instance_ids=None) -> list[Detection]:
-        """Detections in one frame (the :class:`~t2nav.perception.detectors.Detector` call).
+        """Detections in one frame (the :class:`~t2nav.perception.types.Detector` call).
 
         Parameters
         ----------
@@ -144,3 +148,11 @@ class LearnedDetector:
         list of Detection, disjoint masks (H, W) bool ordered by first pixel
         """
         return self.detect_batch([rgb])[0]
+
+
+def learned_detector(config: DetectorConfig) -> LearnedDetector:
+    """The registered ``"learned"`` detector: ``config.learned_weights()``, ``config.threads``.
+
+    Introduced in notebook 04.
+    """
+    return LearnedDetector(config.learned_weights(), threads=int(config.threads))

@@ -1,0 +1,120 @@
+"""The canonical form of an :class:`~t2nav.agent.config.AgentConfig`: what ``config_hash`` hashes.
+
+The shipped results (``data/results``) carry the hash of the agent configuration as it was
+before the boxes' configs were nested: one flat dict of the old field names, with ``term``
+and ``tslc`` nested. :func:`canonical_view` rebuilds exactly that dict from the nested
+configs (:data:`FLAT_FIELDS` maps each old name to its new home), so every shipped
+configuration keeps its hash and the shipped results pass provenance unchanged.
+
+A field added after the shipped runs enters the view, as ``"<section>.<field>"``, only when
+its value differs from its default (the behaviour that existed before it), so adding a
+field never changes the hash of a configuration that does not use it.
+
+Introduced in notebook 06.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+__all__ = ["FLAT_FIELDS", "canonical_view"]
+
+#: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
+#: a field of AgentConfig itself), in the old field order.
+FLAT_FIELDS = {
+    "use_term": (None, "use_term"),
+    "use_tslc": (None, "use_tslc"),
+    "map_cell_m": ("map", "cell_m"),
+    "map_size_m": ("map", "size_m"),
+    "encoder": ("encoder", "name"),
+    "perception": ("detector", "name"),
+    "detector_weights": ("detector", "weights"),
+    "detector_threads": ("detector", "threads"),
+    "perception_interval_steps": (None, "perception_interval_steps"),
+    "inflate_m": ("navigator", "inflate_m"),
+    "plan_factor": ("navigator", "plan_factor"),
+    "init_spin": ("navigator", "init_spin"),
+    "replan_interval_steps": ("navigator", "replan_interval_steps"),
+    "frontier_interval_steps": ("navigator", "frontier_interval_steps"),
+    "frontier_min_cells": ("navigator", "frontier_min_cells"),
+    "w_feature": ("matching", "w_feature"),
+    "cos_lo": ("matching", "cos_lo"),
+    "cos_hi": ("matching", "cos_hi"),
+    "w_colour": ("matching", "w_colour"),
+    "colour_lo": ("matching", "colour_lo"),
+    "colour_hi": ("matching", "colour_hi"),
+    "context_radius_m": ("matching", "context_radius_m"),
+    "full_score": ("matching", "full_score"),
+    "approach_score": ("navigator", "approach_score"),
+    "verify_score": ("navigator", "verify_score"),
+    "verify_max_turns": ("navigator", "verify_max_turns"),
+    "switch_margin": ("navigator", "switch_margin"),
+    "stop_distance_m": ("navigator", "stop_distance_m"),
+    "approach_budget_steps": ("navigator", "approach_budget_steps"),
+    "final_guess_frac": ("navigator", "final_guess_frac"),
+    "blacklist_radius_m": ("navigator", "blacklist_radius_m"),
+    "blacklist_steps": ("navigator", "blacklist_steps"),
+}
+
+#: Sections kept whole in the view (as the old configuration nested them).
+WHOLE = ("term", "tslc")
+
+
+def _plain(obj: Any) -> Any:
+    """A dataclass as ``{"__class__": name, field: value, ...}``, recursively (JSON types)."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        out = {"__class__": type(obj).__name__}
+        for f in dataclasses.fields(obj):
+            out[f.name] = _plain(getattr(obj, f.name))
+        return out
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if hasattr(obj, "item") and callable(obj.item):  # numpy scalar
+        return obj.item()
+    return obj
+
+
+def _default(f: dataclasses.Field) -> Any:
+    if f.default is not dataclasses.MISSING:
+        return f.default
+    if f.default_factory is not dataclasses.MISSING:
+        return f.default_factory()
+    return dataclasses.MISSING
+
+
+def canonical_view(config) -> dict[str, Any]:
+    """The canonical dict of an ``AgentConfig``: the old flat fields, ``term``, ``tslc``, and
+    any later field that differs from its default.
+
+    Parameters
+    ----------
+    config : t2nav.agent.config.AgentConfig
+
+    Returns
+    -------
+    dict of JSON types: ``{"__class__": "AgentConfig", "use_term": ..., "map_cell_m": ...,
+    "term": {"__class__": "TeRMConfig", ...}, "tslc": {...}}``
+
+    Introduced in notebook 06.
+    """
+    out: dict[str, Any] = {"__class__": type(config).__name__}
+    mapped = {v for v in FLAT_FIELDS.values()}
+    for old, (section, name) in FLAT_FIELDS.items():
+        holder = config if section is None else getattr(config, section)
+        out[old] = _plain(getattr(holder, name))
+    for section in WHOLE:
+        out[section] = _plain(getattr(config, section))
+    for f in dataclasses.fields(config):
+        value = getattr(config, f.name)
+        if f.name in WHOLE or (None, f.name) in mapped:
+            continue
+        if dataclasses.is_dataclass(value):
+            for g in dataclasses.fields(value):
+                if (f.name, g.name) not in mapped and getattr(value, g.name) != _default(g):
+                    out[f"{f.name}.{g.name}"] = _plain(getattr(value, g.name))
+        elif value != _default(f):
+            out[f.name] = _plain(value)
+    return out

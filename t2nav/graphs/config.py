@@ -1,0 +1,47 @@
+"""Matching configuration: how candidates are scored against the goal graph, and the stages.
+
+The appearance / context weights and the ramps were set once by looking at the final node
+scores of the ``ci`` split's 12 episodes (true instance against same-category distractors:
+EfficientNet cosines overlap, 0.51-0.94 against 0.36-0.85, chromaticity coefficients do not,
+>= 0.95 against <= 0.87, except for instances the renderer makes look alike), never on
+``val``.
+
+Introduced in notebook 05.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["MatchingConfig"]
+
+
+@dataclass(frozen=True)
+class MatchingConfig:
+    """Candidate scores (:mod:`t2nav.graphs.scores`) and stages (:mod:`t2nav.graphs.matching`).
+
+    Tags as in :class:`t2nav.agent.config.AgentConfig`.
+
+    Introduced in notebook 05.
+    """
+
+    w_feature: float = 0.7  # ci: weight of appearance (vs context) in a candidate's score
+    cos_lo: float = 0.5  # ci: cosine mapped to feature score 0
+    cos_hi: float = 0.9  # ci: cosine mapped to feature score 1
+    w_colour: float = 0.7  # ci: weight of the chromaticity histogram in the appearance
+    colour_lo: float = 0.85  # ci: Bhattacharyya coefficient mapped to colour score 0
+    colour_hi: float = 0.95  # ci: ... and to colour score 1
+    context_radius_m: float = 2.5  # design: goal-context objects are looked for this close
+    full_score: float = 0.55  # ci: stage "full" from this score / belief on
+
+    def __post_init__(self) -> None:
+        for name in ("w_feature", "w_colour"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"MatchingConfig.{name} must lie in [0, 1], got {value!r}")
+        for lo, hi in (("cos_lo", "cos_hi"), ("colour_lo", "colour_hi")):
+            if not getattr(self, lo) < getattr(self, hi):
+                raise ValueError(
+                    f"MatchingConfig.{lo} must be < {hi}, got {getattr(self, lo)!r} and "
+                    f"{getattr(self, hi)!r}"
+                )

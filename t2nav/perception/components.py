@@ -1,0 +1,36 @@
+"""The perception components of the registry (:mod:`t2nav.core.registry`): detectors, encoders.
+
+A new detector is one module implementing :class:`t2nav.perception.types.Detector` with a
+factory ``(DetectorConfig) -> Detector``, and one line here; ``AgentConfig.detector.name``
+then selects it. :data:`PERCEPTIONS` (the evaluation's perception axis) are the registered
+detectors, in the order tables list them.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+from t2nav.core.registry import register
+
+__all__ = ["PERCEPTIONS"]
+
+_DETECTORS = {
+    # masks + labels from the world's id image (an upper bound)
+    "oracle": "t2nav.perception.detectors:oracle_detector",
+    # the kit's trained network on RGB only (torch)
+    "learned": "t2nav.perception.learned.detector:learned_detector",
+}
+
+_ENCODERS = {
+    "efficientnet-lite0": "t2nav.perception.encoders:efficientnet_lite0_encoder",
+    "openclip": "t2nav.perception.encoders:openclip_encoder",
+    "histogram": "t2nav.perception.encoders:histogram_encoder",
+}
+
+for _name, _target in _DETECTORS.items():
+    register("detector", _name, _target, owner=__name__)
+for _name, _target in _ENCODERS.items():
+    register("encoder", _name, _target, owner=__name__)
+
+#: Kinds of perception the agent runs: the registered detectors (``DetectorConfig.name``).
+PERCEPTIONS = tuple(_DETECTORS)
