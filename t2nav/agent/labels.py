@@ -17,8 +17,9 @@ def _overlaps(a, b, pad: float = 1.0) -> bool:
     return not (a.x1 + pad < b.x0 or b.x1 + pad < a.x0 or a.y1 + pad < b.y0 or b.y1 + pad < a.y0)
 
 
-def place_labels(ax, xy, texts, fontsize="small", color="black", max_radius_pt: float = 60.0,
-                 bbox=None, avoid=()):  # fmt: skip
+def place_labels(
+    ax, xy, texts, fontsize="small", color="black", max_radius_pt: float = 60.0, bbox=None, avoid=()
+):
     """Write ``texts`` next to the points ``xy`` (k, 2) (data units) without overlaps.
 
     Deterministic greedy placement: each label, in order, takes the first of eight offsets on
@@ -52,8 +53,17 @@ def place_labels(ax, xy, texts, fontsize="small", color="black", max_radius_pt: 
                 off = (dx * radius, dy * radius)
                 ha = "left" if dx > 0 else "right" if dx < 0 else "center"
                 va = "bottom" if dy > 0 else "top" if dy < 0 else "center"
-                ann = ax.annotate(text, p, xytext=off, textcoords="offset points", ha=ha,
-                                  va=va, fontsize=fontsize, color=colors[k], bbox=bbox)  # fmt: skip
+                ann = ax.annotate(
+                    text,
+                    p,
+                    xytext=off,
+                    textcoords="offset points",
+                    ha=ha,
+                    va=va,
+                    fontsize=fontsize,
+                    color=colors[k],
+                    bbox=bbox,
+                )
                 box = ann.get_window_extent(renderer)
                 hits_label = any(_overlaps(box, b) for b in placed)
                 hits_point = any(
@@ -69,14 +79,32 @@ def place_labels(ax, xy, texts, fontsize="small", color="black", max_radius_pt: 
                 break
         if best is None:  # crowded: the last ring's first offset
             off = (max_radius_pt, 0)
-            ann = ax.annotate(text, p, xytext=off, textcoords="offset points", va="center",
-                              fontsize=fontsize, color=colors[k], bbox=bbox)  # fmt: skip
+            ann = ax.annotate(
+                text,
+                p,
+                xytext=off,
+                textcoords="offset points",
+                va="center",
+                fontsize=fontsize,
+                color=colors[k],
+                bbox=bbox,
+            )
             best = (ann, ann.get_window_extent(renderer), max_radius_pt)
         ann, box, radius = best
         if radius > 6.0:
-            ax.annotate("", p, xytext=ann.get_position(), textcoords=ann.anncoords,
-                        arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6,
-                                    "shrinkA": 0, "shrinkB": 2})  # fmt: skip
+            ax.annotate(
+                "",
+                p,
+                xytext=ann.get_position(),
+                textcoords=ann.anncoords,
+                arrowprops={
+                    "arrowstyle": "-",
+                    "color": "0.4",
+                    "lw": 0.6,
+                    "shrinkA": 0,
+                    "shrinkB": 2,
+                },
+            )
         placed.append(box)
         out.append(ann)
     return out

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from typing import Any
 
 from t2nav.core.record import AgentLog, LoopEvent, StepRecord
-from t2nav.navigation.navigator import Decision
+from t2nav.navigation.decision import Decision
 
 __all__ = ["STEP_PARTS", "TIMING_PARTS", "loop_event", "new_log", "rounded", "step_record"]
 

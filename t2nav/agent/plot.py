@@ -80,15 +80,38 @@ def map_image(occ, window=None):
 
 def _mark_start_goal(ax, start_xy, goal_xy) -> None:
     if start_xy is not None:
-        ax.plot(*np.asarray(start_xy)[:2], "s", color="tab:green", mec="k", ms=9, zorder=8,
-                label="start")  # fmt: skip
+        ax.plot(
+            *np.asarray(start_xy)[:2],
+            "s",
+            color="tab:green",
+            mec="k",
+            ms=9,
+            zorder=8,
+            label="start",
+        )
     if goal_xy is not None:
-        ax.plot(*np.asarray(goal_xy)[:2], "*", color="gold", mec="k", ms=15, zorder=8,
-                label="goal object")  # fmt: skip
+        ax.plot(
+            *np.asarray(goal_xy)[:2],
+            "*",
+            color="gold",
+            mec="k",
+            ms=15,
+            zorder=8,
+            label="goal object",
+        )
 
 
-def plot_map(occ, frontiers=(), poses=None, subgoal=None, blacklist=None, ax=None, title=None,
-             goal_xy=None, legend=True):  # fmt: skip
+def plot_map(
+    occ,
+    frontiers=(),
+    poses=None,
+    subgoal=None,
+    blacklist=None,
+    ax=None,
+    title=None,
+    goal_xy=None,
+    legend=True,
+):
     """The occupancy map (episode frame, metres) with frontiers, path, sub-goal, blacklist.
 
     The start is the first of ``poses`` (or the origin of the episode frame); ``goal_xy``
@@ -103,8 +126,14 @@ def plot_map(occ, frontiers=(), poses=None, subgoal=None, blacklist=None, ax=Non
     ax.imshow(img, origin="lower", extent=extent, interpolation="nearest")
     for k, f in enumerate(frontiers):
         xy = np.asarray(f.cells_xy if hasattr(f, "cells_xy") else f)
-        ax.plot(xy[:, 0], xy[:, 1], ".", ms=2, color="tab:orange",
-                label="frontier cells" if k == 0 else None)  # fmt: skip
+        ax.plot(
+            xy[:, 0],
+            xy[:, 1],
+            ".",
+            ms=2,
+            color="tab:orange",
+            label="frontier cells" if k == 0 else None,
+        )
     start = (0.0, 0.0)
     if poses is not None and len(poses):
         p = np.asarray(poses)
@@ -127,15 +156,29 @@ def plot_map(occ, frontiers=(), poses=None, subgoal=None, blacklist=None, ax=Non
             handles.append(mpatches.Patch(color="tab:purple", alpha=0.25))
             count = f"{len(regions)} discs" if regions else "none in this run"
             labels.append(f"TSLC blacklist ({count})")
-        ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                  fontsize="small", markerscale=1.0)  # fmt: skip
+        ax.legend(
+            handles,
+            labels,
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+            fontsize="small",
+            markerscale=1.0,
+        )
     if title:
         ax.set_title(title)
     return ax
 
 
-def plot_scene_graph(sg, occ=None, highlight=(), ax=None, title=None, max_edge_m=1.5,
-                     goal_xy=None, start_xy=(0.0, 0.0)):  # fmt: skip
+def plot_scene_graph(
+    sg,
+    occ=None,
+    highlight=(),
+    ax=None,
+    title=None,
+    max_edge_m=1.5,
+    goal_xy=None,
+    start_xy=(0.0, 0.0),
+):
     """Scene-graph nodes at their (x, y) with labels; ``near`` edges as thin lines.
 
     Labels are spread by :func:`place_labels`; candidates (``highlight``) are red, start and
@@ -158,8 +201,16 @@ def plot_scene_graph(sg, occ=None, highlight=(), ax=None, title=None, max_edge_m
                 edges = True
     hot = [n.node_id in highlight for n in nodes]
     for n, h in zip(nodes, hot):
-        ax.plot(n.position[0], n.position[1], "o", color="tab:red" if h else "tab:green",
-                mec="k", mew=0.5, ms=8 if h else 6, zorder=5)  # fmt: skip
+        ax.plot(
+            n.position[0],
+            n.position[1],
+            "o",
+            color="tab:red" if h else "tab:green",
+            mec="k",
+            mew=0.5,
+            ms=8 if h else 6,
+            zorder=5,
+        )
     _mark_start_goal(ax, start_xy, goal_xy)
     ax.set_aspect("equal")
     ax.grid(False)
@@ -187,8 +238,13 @@ def plot_scene_graph(sg, occ=None, highlight=(), ax=None, title=None, max_edge_m
     if edges:
         handles.append(Line2D([], [], color="0.5", lw=0.8, label=f"near (<= {max_edge_m} m)"))
     marks, names = ax.get_legend_handles_labels()
-    ax.legend(handles + marks, [h.get_label() for h in handles] + names, fontsize="small",
-              loc="upper left", bbox_to_anchor=(1.01, 1.0))  # fmt: skip
+    ax.legend(
+        handles + marks,
+        [h.get_label() for h in handles] + names,
+        fontsize="small",
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+    )
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     if title:
@@ -214,8 +270,16 @@ def plot_goal_graph(goal_graph, rgb=None, ax=None, title=None):
         ax.set_axis_off()
         return ax
     ax.plot(*cen.centroid_uv, "o", color="tab:red", mec="white", ms=9)
-    ax.annotate(cen.label, cen.centroid_uv, xytext=(6, 6), textcoords="offset points",
-                color="tab:red", fontsize="small", bbox=LABEL_BOX, weight="bold")  # fmt: skip
+    ax.annotate(
+        cen.label,
+        cen.centroid_uv,
+        xytext=(6, 6),
+        textcoords="offset points",
+        color="tab:red",
+        fontsize="small",
+        bbox=LABEL_BOX,
+        weight="bold",
+    )
     xy = [c.centroid_uv for c in goal_graph.context]
     for c in goal_graph.context:
         _segment(ax, cen.centroid_uv, c.centroid_uv, color="yellow", lw=1.5)
@@ -224,12 +288,22 @@ def plot_goal_graph(goal_graph, rgb=None, ax=None, title=None):
         texts = [f"{c.label}: {', '.join(c.relations)}" for c in goal_graph.context]
         place_labels(ax, xy, texts, bbox=LABEL_BOX)
     else:
-        ax.text(0.5, 0.04, "no context objects", transform=ax.transAxes, ha="center",
-                fontsize="small", bbox=LABEL_BOX)  # fmt: skip
+        ax.text(
+            0.5,
+            0.04,
+            "no context objects",
+            transform=ax.transAxes,
+            ha="center",
+            fontsize="small",
+            bbox=LABEL_BOX,
+        )
     handles = [Line2D([], [], marker="o", ls="", color="tab:red", ms=8, label="central (goal)")]
     if xy:
-        handles.append(Line2D([], [], marker="o", ls="", color="tab:cyan", mec="k", ms=7,
-                              label="context object"))  # fmt: skip
+        handles.append(
+            Line2D(
+                [], [], marker="o", ls="", color="tab:cyan", mec="k", ms=7, label="context object"
+            )
+        )
         handles.append(Line2D([], [], color="yellow", lw=1.5, label="relation"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     ax.set_axis_off()
@@ -238,8 +312,9 @@ def plot_goal_graph(goal_graph, rgb=None, ax=None, title=None):
     return ax
 
 
-def plot_trajectory(log, ax=None, label=None, color="tab:blue", loops=True, lw=1.5, ls="-",
-                    zorder=3):  # fmt: skip
+def plot_trajectory(
+    log, ax=None, label=None, color="tab:blue", loops=True, lw=1.5, ls="-", zorder=3
+):
     """An agent log's poses (episode frame) with its loop detections and the final pose.
 
     ``log`` is a :class:`t2nav.core.record.AgentLog` (``EpisodeRecord.agent``). Markers carry
@@ -255,18 +330,43 @@ def plot_trajectory(log, ax=None, label=None, color="tab:blue", loops=True, lw=1
         return ax
     name = label or "agent"
     ax.plot(p[:, 0], p[:, 1], ls, color=color, lw=lw, label=label, zorder=zorder)
-    ax.plot(p[0, 0], p[0, 1], "s", color=color, mec="k", ms=8, zorder=zorder + 1,
-            label=f"{name}: start")  # fmt: skip
-    ax.plot(p[-1, 0], p[-1, 1], "o", color=color, mec="k", ms=7, zorder=zorder + 1,
-            label=f"{name}: stop")  # fmt: skip
+    ax.plot(
+        p[0, 0], p[0, 1], "s", color=color, mec="k", ms=8, zorder=zorder + 1, label=f"{name}: start"
+    )
+    ax.plot(
+        p[-1, 0],
+        p[-1, 1],
+        "o",
+        color=color,
+        mec="k",
+        ms=7,
+        zorder=zorder + 1,
+        label=f"{name}: stop",
+    )
     if loops and log.loop_detections:
         here = np.array([p[ev.t, :2] for ev in log.loop_detections if ev.t < len(p)])
         there = np.array([ev.matched_xy[:2] for ev in log.loop_detections])
         if len(here):
-            ax.plot(here[:, 0], here[:, 1], "x", color=color, mew=2, ms=9, zorder=zorder + 2,
-                    label=f"{name}: loop detected")  # fmt: skip
-        ax.plot(there[:, 0], there[:, 1], "+", color=color, mew=2, ms=11, zorder=zorder + 2,
-                label=f"{name}: matched place")  # fmt: skip
+            ax.plot(
+                here[:, 0],
+                here[:, 1],
+                "x",
+                color=color,
+                mew=2,
+                ms=9,
+                zorder=zorder + 2,
+                label=f"{name}: loop detected",
+            )
+        ax.plot(
+            there[:, 0],
+            there[:, 1],
+            "+",
+            color=color,
+            mew=2,
+            ms=11,
+            zorder=zorder + 2,
+            label=f"{name}: matched place",
+        )
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")

@@ -25,9 +25,9 @@ Decision rules (documented choices)
   seen (rejected ones included, by their best score), verifies it the same way and stops
   there whatever its score: a stop at the most likely instance can succeed, running out the
   budget cannot. Such stops are counted apart (``stop_kind = "final_guess"``).
-- **TSLC**: on a detection (:meth:`Navigator.on_loop`), a disc of ``blacklist_radius_m``
-  around the matched earlier position is blacklisted in frontier scoring for
-  ``blacklist_steps`` steps and the frontier is re-selected at once.
+- **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
+  ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
+  the matched region is blacklisted in frontier scoring and the frontier re-selected).
 - Determinism: no randomness is used except a seeded generator for the escape turn of a stuck
   agent; every tie is broken by index.
 
@@ -35,8 +35,6 @@ Introduced in notebook 05.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -54,34 +52,13 @@ from t2nav.mapping.frontiers import Blacklist
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
 from t2nav.navigation.config import NavigatorConfig
+from t2nav.navigation.decision import Decision
 from t2nav.navigation.driving import FieldFollower, approach_ring
 from t2nav.navigation.exploration import FrontierExplorer
 from t2nav.navigation.planner import Planner
 from t2nav.navigation.verification import Verifier
 
-__all__ = ["Decision", "Navigator"]
-
-
-@dataclass(frozen=True)
-class Decision:
-    """What the navigator decided at one step.
-
-    Attributes
-    ----------
-    action : Action
-    subgoal : (2,) float or None, episode-frame sub-goal (target or frontier), metres
-    verification : Verification or None, the check made before STOP at this step
-    final_guess : int or None, the node chosen as final guess at this step
-    stop_kind : str or None, ``"verified"`` or ``"final_guess"`` for a STOP, else None
-
-    Introduced in notebook 05.
-    """
-
-    action: Action
-    subgoal: np.ndarray | None = None
-    verification: Verification | None = None
-    final_guess: int | None = None
-    stop_kind: str | None = None
+__all__ = ["Navigator"]
 
 
 class Navigator:

@@ -118,8 +118,7 @@ class Verifier:
         self.history.append((int(step), int(node_id), float(score), bool(final_guess)))
         passed = bool(score >= self.verify_score)
         ok = passed or bool(final_guess)
-        check = Verification(int(step), int(node_id), round(float(score), 3), ok,
-                             bool(final_guess))  # fmt: skip
+        check = Verification(int(step), int(node_id), round(float(score), 3), ok, bool(final_guess))
         kind = ("verified" if passed else "final_guess") if ok else None
         return check, kind
 
