@@ -224,3 +224,16 @@ def test_a_new_field_enters_the_view_only_when_it_differs():
     )
     other = dataclasses.replace(AgentConfig(), navigator=NavigatorConfig(loop_response="blacklist"))
     assert other.canonical_view() == base
+
+
+def test_registered_targets_live_in_their_owners_package_and_resolve():
+    import importlib.util
+
+    for entry in registry.entries():
+        if entry.kind not in ("detector", "encoder", "loop_response"):
+            continue
+        owner_pkg = entry.owner.rsplit(".", 1)[0]
+        assert entry.module.startswith(owner_pkg + "."), entry
+        if entry.name == "learned" and importlib.util.find_spec("torch") is None:
+            continue
+        assert callable(registry.lookup(entry.kind, entry.name)), entry

@@ -2,7 +2,8 @@
 
 Modules, one idea each:
 
-- :mod:`~t2nav.perception.detectors`: detector interface, oracle masks + labels (never ids);
+- :mod:`~t2nav.perception.types`: the detector interface; :mod:`~t2nav.perception.detectors`:
+  oracle masks + labels (never ids) and the registry lookup of ``AgentConfig.detector``;
 - :mod:`~t2nav.perception.encoders`: EfficientNet-Lite0 / OpenCLIP crop features;
 - :mod:`~t2nav.mapping.occupancy`: depth + pose to the top-down occupancy grid;
 - :mod:`~t2nav.graphs.scene_graph`, :mod:`~t2nav.graphs.goal_graph`: the two graphs, with
@@ -14,7 +15,12 @@ Modules, one idea each:
 - :mod:`~t2nav.navigation.navigator`: :class:`~t2nav.navigation.navigator.Navigator` (target,
   verification, final guess), :mod:`~t2nav.navigation.exploration` (frontier choice),
   :mod:`~t2nav.navigation.planner` and :mod:`~t2nav.navigation.distance_field` (distance
-  fields and the local policy);
+  fields and the local policy), :mod:`~t2nav.navigation.loop_responses` (TSLC's response);
+- each box's frozen config beside its code: :mod:`~t2nav.perception.config`,
+  :mod:`~t2nav.mapping.config`, :mod:`~t2nav.graphs.config`, :mod:`~t2nav.navigation.config`
+  (and TeRM's :mod:`~t2nav.memory.config`, TSLC's :mod:`~t2nav.topology.config`);
+- :mod:`~t2nav.agent.config`: :class:`AgentConfig`, composing the boxes' configs
+  (:mod:`~t2nav.agent.canonical`: its canonical form for ``config_hash``);
 - :mod:`~t2nav.agent.agent`: :class:`T2NavAgent`, composing them; :mod:`~t2nav.agent.log`:
   its typed log entries (:mod:`t2nav.core.record`); :mod:`~t2nav.agent.episode`:
   :func:`run_episode` (one :class:`~t2nav.core.record.EpisodeRecord`); :mod:`~t2nav.agent.plot`:

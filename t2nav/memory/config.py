@@ -37,16 +37,16 @@ ASSIGNMENTS = ("similarity", "joint")
 class TeRMConfig:
     """Hyper-parameters of the temporal reasoning memory (paper section 4.2).
 
-    K and gamma are the paper's; alpha, sigma_p_m, lam and tau are not given by the paper
-    and are the kit's choices (reasons in :mod:`t2nav.memory.config`). Introduced in
-    notebook 01.
+    K and gamma are the paper's (tag ``paper`` after each field); alpha, sigma_p_m, lam and
+    tau are not given by the paper and are the kit's choices (``design``, reasons in
+    :mod:`t2nav.memory.config`). Introduced in notebook 01.
     """
 
-    K: int = 100  # snapshots kept in the sliding window
-    gamma: float = 0.95  # temporal discount per snapshot of age, in (0, 1)
-    alpha: float = 0.5  # weight of label agreement in sim(), in [0, 1]
-    sigma_p_m: float = 0.5  # spatial decay length in sim(), metres
-    lam: float = 2.0 * math.log(2.0)  # appearance decay rate, 1 / feature-distance units
-    tau: float = 0.6  # minimum similarity for a temporal edge, in [0, 1]
-    normalize_features: bool = True  # L2-normalise node features before Delta_ij
-    assignment: str = "similarity"  # track assignment score, one of ASSIGNMENTS
+    K: int = 100  # paper: snapshots kept in the sliding window
+    gamma: float = 0.95  # paper: temporal discount per snapshot of age, in (0, 1)
+    alpha: float = 0.5  # design: weight of label agreement in sim(), in [0, 1]
+    sigma_p_m: float = 0.5  # design: spatial decay length in sim(), metres
+    lam: float = 2.0 * math.log(2.0)  # design: appearance decay, 1 / feature-distance units
+    tau: float = 0.6  # design: minimum similarity for a temporal edge, in [0, 1]
+    normalize_features: bool = True  # design: L2-normalise node features before Delta_ij
+    assignment: str = "similarity"  # design: track assignment score, one of ASSIGNMENTS
