@@ -75,6 +75,8 @@ def test_reproduce_fast_oracle_writes_lines_tables_and_figures(tmp_path, capsys)
 class SaturationDetector:
     """Stand-in for a learned detector: saturated RGB blobs, one label (never ids)."""
 
+    reads_ids = False
+
     def detect(self, rgb, depth, instance_ids):
         from scipy import ndimage
 
@@ -82,7 +84,7 @@ class SaturationDetector:
         x = np.asarray(rgb, dtype=np.int16)
         sat = (x.max(axis=2) - x.min(axis=2)) > 60
         lab, n = ndimage.label(sat)
-        from t2nav.perception.detectors import Detection
+        from t2nav.perception.types import Detection
 
         min_px = max(int(0.0015 * sat.size), 4)
         out = [lab == i for i in range(1, n + 1)]
