@@ -237,3 +237,11 @@ def test_registered_targets_live_in_their_owners_package_and_resolve():
         if entry.name == "learned" and importlib.util.find_spec("torch") is None:
             continue
         assert callable(registry.lookup(entry.kind, entry.name)), entry
+
+
+def test_navigator_needs_a_resolved_verify_score():
+    from t2nav.navigation.navigator import Navigator
+
+    with pytest.raises(ValueError, match="verify_score is None"):
+        Navigator(NavigatorConfig(), MatchingConfig(), Planner(), None, None, None, None, 10)
+    assert AgentConfig().navigator_config().verify_score == VERIFY_SCORES["oracle"]
