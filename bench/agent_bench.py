@@ -100,16 +100,13 @@ def warm_up(detector, encoder) -> None:
 
 def build(kind, backend, args):
     """A (detector, encoder) pair for one perception and backend, instrumented."""
-    from t2nav.agent import AgentConfig
-    from t2nav.agent.detector import build_detector
+    from t2nav.perception.config import DetectorConfig, EncoderConfig
+    from t2nav.perception.detectors import make_detector
     from t2nav.perception.encoders import make_encoder
-    from t2nav.perception.learned.detector import LearnedDetector
 
-    encoder = make_encoder(AgentConfig().encoder, backend=backend)
-    if kind == "learned":
-        detector = LearnedDetector(args.weights, threads=args.threads, backend=backend)
-    else:
-        detector = build_detector(AgentConfig(perception=kind))
+    encoder = make_encoder(EncoderConfig(backend=backend))
+    weights = None if args.weights is None else str(args.weights)
+    detector = make_detector(DetectorConfig(kind, weights, args.threads, backend=backend))
     warm_up(detector, encoder)
     clock = {k: 0.0 for k in CPU_PARTS}
     instrument(detector, encoder, clock)
@@ -124,11 +121,8 @@ def run(args, wc, episodes, worlds, kinds, backends):
     for kind in kinds:
         pairs = {b: build(kind, b, args) for b in backends}
         for name in args.configs.split(","):
-            cfg = AgentConfig.ablation(
-                name,
-                perception=kind,
-                detector_weights=args.weights,
-                detector_threads=args.threads,
+            cfg = AgentConfig.ablation(name).with_values(
+                {"detector.name": kind, "detector.threads": args.threads}
             )
             for ep in episodes:
                 for b in backends:  # back to back: both backends see the same load

@@ -20,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from t2nav.agent.config import PERCEPTIONS
+from t2nav.perception.components import PERCEPTIONS
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 

@@ -157,4 +157,4 @@ def test_calibrate_runs_through_the_runner_and_resumes(tmp_path, capsys):
         k: v for k, v in doc.items() if k != "wall_s"
     }
     with pytest.raises(SystemExit, match="verify_score"):
-        calibrate_main(argv + ["--set", "verify_score=0.5"])
+        calibrate_main(argv + ["--set", "navigator.verify_score=0.5"])

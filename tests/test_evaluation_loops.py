@@ -10,6 +10,7 @@ import pytest
 
 from t2nav.evaluation.metrics.loops import loop_events, loop_truth, revisit_steps
 from t2nav.topology import revisits
+from t2nav.topology.config import TSLCConfig
 
 
 def _walk(*legs, step=0.25):
@@ -77,7 +78,7 @@ def test_evaluation_and_calibration_score_detections_alike():
     from t2nav.evaluation.calibration.sweeps import SUCCESS_M
 
     interval = AgentConfig().tslc.interval_steps
-    assert (SUCCESS_M, interval) == (revisits.REVISIT_RADIUS_M, revisits.DECISION_WINDOW_STEPS)
+    assert (SUCCESS_M, interval) == (revisits.REVISIT_RADIUS_M, TSLCConfig.interval_steps)
     rng = np.random.default_rng(0)
     n_true = 0
     for _ in range(20):

@@ -142,9 +142,11 @@ def test_evaluate_hm3d_world_mesh_on_exported_files(exported, tmp_path, capsys):
     job = build_job("full", "hm3d", "ci", episodes_root=root, scenes_dir=scenes, world="mesh")
     assert job.world_config == UNIGOAL and job.split == "hm3d-mesh/ci"  # reproduce's profile
     kw = {"episodes_root": root, "scenes_dir": scenes, "world": "mesh", "profile": "habitat"}
-    with pytest.raises(ValueError, match="--set inflate_m=0.18"):  # the planner's own rule
+    with pytest.raises(
+        ValueError, match="--set navigator.inflate_m=0.18"
+    ):  # the planner's own rule
         build_job("full", "hm3d", "ci", **kw)
-    hab = build_job("full", "hm3d", "ci", agent_overrides={"inflate_m": "0.18"}, **kw)
+    hab = build_job("full", "hm3d", "ci", agent_overrides={"navigator.inflate_m": "0.18"}, **kw)
     assert hab.world_config.agent_radius_m == 0.18 and hab.agent_config.inflate_m == 0.18
     out = tmp_path / "mesh.jsonl"
     args = ["--dataset", "hm3d", "--world", "mesh", "--profile", "embedded", "--split", "ci",

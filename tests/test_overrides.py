@@ -120,9 +120,12 @@ def test_plain_form_and_yaml_round_trip():
 def test_agent_config_overrides_and_its_hash_through_the_plain_form():
     cfg = apply_overrides(
         AgentConfig.ablation("full"),
-        parse_assignments(["verify_score=0.7", "tslc.theta_w=3", "detector_weights=w.pt"]),
+        parse_assignments(
+            ["navigator.verify_score=0.7", "tslc.theta_w=3", "detector.weights=w.pt"]
+        ),
     )
-    assert cfg.verify_score == 0.7 and cfg.tslc.theta_w == 3.0 and cfg.detector_weights == "w.pt"
+    assert cfg.navigator.verify_score == 0.7
+    assert cfg.tslc.theta_w == 3.0 and cfg.detector.weights == "w.pt"
     assert cfg.use_term and cfg.term == AgentConfig().term
     with pytest.raises(
         ValueError, match=r"--set verify_scor=0\.7: unknown key; valid keys.*verify_score"

@@ -40,7 +40,9 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from t2nav.core.registry import lookup
 from t2nav.perception.backends import resolve_backend, run_padded
+from t2nav.perception.config import EncoderConfig
 from t2nav.perception.lite0 import efficientnet_lite0, frozen_lite0, lite0_session
 
 __all__ = [
@@ -49,7 +51,10 @@ __all__ = [
     "Encoder",
     "HistogramEncoder",
     "OpenCLIPEncoder",
+    "efficientnet_lite0_encoder",
+    "histogram_encoder",
     "make_encoder",
+    "openclip_encoder",
     "masked_crop",
 ]
 
@@ -260,8 +265,32 @@ class OpenCLIPEncoder(_TorchEncoder):
         return self.model.encode_image(x)
 
 
-def make_encoder(name: str, backend: str = "torch") -> Encoder:
-    """The encoder named by ``AgentConfig.encoder``.
+def efficientnet_lite0_encoder(config: EncoderConfig) -> EfficientNetLite0Encoder:
+    """The registered ``"efficientnet-lite0"`` encoder. Introduced in notebook 04."""
+    return EfficientNetLite0Encoder(backend=resolve_backend(config.backend))
+
+
+def histogram_encoder(config: EncoderConfig) -> HistogramEncoder:
+    """The registered ``"histogram"`` encoder (a test stand-in). Introduced in notebook 04."""
+    return HistogramEncoder()
+
+
+def openclip_encoder(config: EncoderConfig) -> OpenCLIPEncoder:
+    """The registered ``"openclip"`` encoder of ``"openclip:<arch>:<tag or path>"``.
+
+    Introduced in notebook 04.
+    """
+    parts = config.name.split(":", 2)
+    if len(parts) != 3 or not parts[1] or not parts[2]:
+        raise ValueError(
+            f"EncoderConfig.name {config.name!r} must read "
+            "'openclip:<arch>:<pretrained tag or path>'"
+        )
+    return OpenCLIPEncoder(parts[1], parts[2])
+
+
+def make_encoder(config: EncoderConfig | None = None) -> Encoder:
+    """The encoder registered as ``config.kind`` (default :class:`EncoderConfig`), built.
 
     ``"efficientnet-lite0"``, ``"histogram"`` or ``"openclip:<arch>:<tag or path>"``;
     ``backend`` (checked for every name) runs EfficientNet-Lite0's network
@@ -269,19 +298,5 @@ def make_encoder(name: str, backend: str = "torch") -> Encoder:
 
     Introduced in notebook 04.
     """
-    resolved = resolve_backend(backend)
-    if name == "efficientnet-lite0":
-        return EfficientNetLite0Encoder(backend=resolved)
-    if name == "histogram":
-        return HistogramEncoder()
-    if name.startswith("openclip:"):
-        parts = name.split(":", 2)
-        if len(parts) != 3 or not parts[1] or not parts[2]:
-            raise ValueError(
-                f"AgentConfig.encoder {name!r} must read 'openclip:<arch>:<pretrained tag or path>'"
-            )
-        return OpenCLIPEncoder(parts[1], parts[2])
-    raise ValueError(
-        f"AgentConfig.encoder {name!r} is unknown; expected 'efficientnet-lite0', 'histogram' "
-        "or 'openclip:<arch>:<pretrained tag or .pt path>'"
-    )
+    config = config if config is not None else EncoderConfig()
+    return lookup("encoder", config.kind)(config)

@@ -22,7 +22,6 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from t2nav.agent.config import PERCEPTIONS
 from t2nav.core.overrides import parse_assignments
 from t2nav.evaluation.calibration.episodes import calibration_line, replay_data, stratified
 from t2nav.evaluation.calibration.sweeps import (
@@ -38,6 +37,7 @@ from t2nav.evaluation.runs import datasets
 from t2nav.evaluation.runs.gitinfo import run_provenance
 from t2nav.evaluation.runs.job import build_job, config_value
 from t2nav.evaluation.runs.runner import evaluate
+from t2nav.perception.components import PERCEPTIONS
 
 #: Configurations calibration may run: those without TSLC (their paths do not depend on it).
 CONFIGS = ("baseline", "term")
@@ -103,13 +103,13 @@ def main(argv: list[str] | None = None) -> int:
     if any(c not in CONFIGS for c in configs):
         raise SystemExit("t2nav calibrate: --configs must be baseline and/or term (no TSLC)")
     user = parse_assignments(args.overrides)
-    if "verify_score" in user:
-        raise SystemExit("t2nav calibrate: verify_score is what it sets (runs at inf)")
+    if "navigator.verify_score" in user:
+        raise SystemExit("t2nav calibrate: navigator.verify_score is what it sets (runs at inf)")
     overrides = {
         **user,
-        "verify_score": float("inf"),
-        "detector_weights": args.weights,
-        "detector_threads": int(args.threads),
+        "navigator.verify_score": float("inf"),
+        "detector.weights": args.weights,
+        "detector.threads": int(args.threads),
     }
     world = {} if args.max_steps is None else {"max_steps": args.max_steps}
     out = Path(args.out)

@@ -22,12 +22,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-from t2nav.agent.config import ABLATIONS, PERCEPTIONS
+from t2nav.agent.config import ABLATIONS
 from t2nav.core.overrides import parse_assignments
 from t2nav.core.paths import RESULTS_DIR
 from t2nav.evaluation.runs import datasets
 from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.runner import evaluate
+from t2nav.perception.components import PERCEPTIONS
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -82,7 +83,7 @@ def add_set_argument(p: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override a field of the agent configuration, e.g. --set verify_score=0.7 "
+        help="override a field of the agent configuration, e.g. --set navigator.verify_score=0.7 "
         "(repeatable; parsed by the field's type; the run folder's <config>.config.yaml "
         "holds the resolved result)",
     )

@@ -37,7 +37,7 @@ import sys
 import time
 from pathlib import Path
 
-from t2nav.agent.config import ABLATIONS, PERCEPTIONS
+from t2nav.agent.config import ABLATIONS
 from t2nav.core.paths import DATA_DIR, RESULTS_DIR
 from t2nav.evaluation.cli.evaluate import (
     add_run_arguments,
@@ -54,6 +54,7 @@ from t2nav.evaluation.runs.files import read_results
 from t2nav.evaluation.runs.gitinfo import RunProvenance, run_provenance
 from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.runner import evaluate
+from t2nav.perception.components import PERCEPTIONS
 from t2nav.worlds.episodes import scene_basename
 from t2nav.worlds.scene import SceneSpec
 

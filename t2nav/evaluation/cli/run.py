@@ -39,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--episode", required=True, help="episode_id to run")
     p.add_argument("--scene", default=None, help="scene id, if episode ids repeat across scenes")
     p.add_argument("--config", default="full", help="baseline, term, tslc or full")
-    p.add_argument("--encoder", default=None, help="override AgentConfig.encoder")
+    p.add_argument("--encoder", default=None, help="override AgentConfig.encoder.name")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--data-root", default=None, help="folder holding the split folders")
     p.add_argument("--max-steps", type=int, default=None, help="override WorldConfig.max_steps")
@@ -74,7 +74,7 @@ def run_one_episode(
         raise ValueError(f"--episode {episode_id!r} is ambiguous in {split!r}; pass --scene")
     ep = eps[0]
     wc = WorldConfig() if max_steps is None else replace(WorldConfig(), max_steps=int(max_steps))
-    overrides = {} if encoder is None else {"encoder": encoder}
+    overrides = {} if encoder is None else {"encoder.name": encoder}
     agent = T2NavAgent(AgentConfig.ablation(config, **overrides), wc)
     world = MiniHouseWorld(wc)
     try:

@@ -18,9 +18,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from t2nav.agent.config import PERCEPTIONS
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import write_tables
+from t2nav.perception.components import PERCEPTIONS
 
 
 def main(argv: list[str]) -> int:

@@ -14,7 +14,7 @@ agree by construction):
   position at some step between them.
 - **True loop event**: a maximal run of consecutive revisit steps.
 - A **detection** at step ``t`` is **true** when a revisit step lies in
-  ``(t - DECISION_WINDOW_STEPS, t]`` (10 steps, the signature interval:
+  ``(t - TSLCConfig.interval_steps, t]`` (10 steps, the signature interval:
   :func:`t2nav.topology.revisits.decision_labels`); an event is **detected** when one of its
   steps lies in such a window of some detection.
 
@@ -30,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from t2nav.topology.config import TSLCConfig
 from t2nav.topology.revisits import (
     AWAY_M,
-    DECISION_WINDOW_STEPS,
     MIN_GAP_STEPS,
     REVISIT_RADIUS_M,
     decision_labels,
@@ -106,7 +106,7 @@ def loop_events(steps: Sequence[int]) -> list[tuple[int, int]]:
 
 
 def loop_truth(
-    positions, detection_steps: Sequence[int], window: int = DECISION_WINDOW_STEPS
+    positions, detection_steps: Sequence[int], window: int = TSLCConfig.interval_steps
 ) -> LoopTruth:
     """Ground-truth revisits of ``positions`` and the match of ``detection_steps`` to them.
 

@@ -29,7 +29,7 @@ from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.metrics.episode import record_metrics
 from t2nav.evaluation.metrics.loops import loop_truth
 from t2nav.evaluation.runs.datasets import episode_key
-from t2nav.evaluation.runs.lines import make_line, package_versions
+from t2nav.evaluation.runs.lines import inference_backends, make_line, package_versions
 from t2nav.evaluation.runs.logs import write_log
 
 
@@ -149,7 +149,7 @@ def result_line(
         git_commit=provenance.get("git_commit"),
         tree_clean=provenance.get("tree_clean"),
         wall_time_s=round(wall_s, 3),
-        versions=package_versions(),
+        versions={**package_versions(), **inference_backends(job.agent_config)},
         **{k: _round(v) for k, v in m.items()},
     )
 

@@ -14,8 +14,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from t2nav.agent.config import PERCEPTIONS
 from t2nav.evaluation.runs.files import read_results
+from t2nav.perception.components import PERCEPTIONS
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 

@@ -33,10 +33,10 @@ from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent, world_fac
 from t2nav.worlds.config import WorldConfig
 
 #: Dotted key of the perception choice in the agent configuration (``--set`` syntax).
-PERCEPTION_KEY = "perception"
+PERCEPTION_KEY = "detector.name"
 
 #: Dotted key of the agent's planning margin, which must cover the world's agent radius.
-INFLATE_KEY = "inflate_m"
+INFLATE_KEY = "navigator.inflate_m"
 
 
 def config_value(config: Any, key: str) -> Any:
@@ -168,7 +168,7 @@ def build_job(
     ValueError
         Unknown dataset or world, missing HM3D data, a bad override, or an agent radius
         above the agent's planning margin (``--profile habitat``: 0.18 m against
-        ``inflate_m`` 0.15 m), which the planner refuses: pass ``--set inflate_m=0.18``.
+        ``inflate_m`` 0.15 m), which the planner refuses: pass ``--set navigator.inflate_m=0.18``.
 
     Introduced in notebook 06.
     """

@@ -38,6 +38,8 @@ import platform
 from pathlib import Path
 from typing import Any
 
+from t2nav.perception.backends import resolve_backend
+
 #: Version of the line schema; bump when fields change meaning.
 SCHEMA_VERSION = 2
 
@@ -92,6 +94,7 @@ VERSIONED_PACKAGES = (
     "networkx",
     "scikit-image",
     "torch",
+    "onnxruntime",
     "miniworld",
     "habitat-sim",
 )
@@ -172,6 +175,21 @@ def package_versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             continue
     return out
+
+
+def inference_backends(agent_config) -> dict[str, str]:
+    """The inference backend each learned network of ``agent_config`` runs on.
+
+    ``{"detector_backend": ..., "encoder_backend": ...}`` with ``"auto"`` resolved
+    (:func:`t2nav.perception.backends.resolve_backend`); recorded in ``versions`` because,
+    like the library versions, the backend is not part of ``config_hash``.
+
+    Introduced in notebook 06.
+    """
+    return {
+        "detector_backend": resolve_backend(agent_config.detector.backend),
+        "encoder_backend": resolve_backend(agent_config.encoder.backend),
+    }
 
 
 def make_line(**fields: Any) -> dict[str, Any]:
