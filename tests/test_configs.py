@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from t2nav.agent.canonical import FLAT_FIELDS
+from t2nav.agent.canonical import EXECUTION_FIELDS, FLAT_FIELDS
 from t2nav.agent.config import ABLATIONS, SECTIONS, VERIFY_SCORES, AgentConfig
 from t2nav.core import registry
 from t2nav.graphs import matching, scores
@@ -210,7 +210,7 @@ def test_canonical_view_covers_every_field_once():
             continue
         if dataclasses.is_dataclass(value):
             for g in dataclasses.fields(value):
-                new = (f.name, g.name) not in covered
+                new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
                 assert not new or g.name == "loop_response", (f.name, g.name)
         else:
             assert (None, f.name) in covered

@@ -82,7 +82,7 @@ def test_reproduce_takes_set_overrides(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(reproduce, "build_job", spy)
     rc = reproduce.main(args + ["--set", "navigator.verify_score=0.7", "--set", "tslc.theta_w=3"])
     assert rc == 2 and "stop after the first job" in capsys.readouterr().err
-    assert seen[0].verify_score == 0.7 and seen[0].tslc.theta_w == 3.0
+    assert seen[0].navigator.verify_score == 0.7 and seen[0].tslc.theta_w == 3.0
     monkeypatch.undo()
     assert reproduce.main(args + ["--set", "tslc.thetaw=3"]) == 2
     err = capsys.readouterr().err

@@ -88,7 +88,7 @@ def fake_learned_agent(agent_config, world_config):
     """The real T2NavAgent with :class:`SaturationDetector` (its config says learned)."""
     from t2nav.agent.agent import T2NavAgent
 
-    assert agent_config.perception == "learned"
+    assert agent_config.detector.name == "learned"
     return T2NavAgent(agent_config, world_config, detector=SaturationDetector())
 
 

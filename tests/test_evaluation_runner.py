@@ -274,14 +274,14 @@ def test_other_perception_in_file_is_refused(tmp_path):
     out = tmp_path / "r.jsonl"
     evaluate(fake_job(), eps, out, progress=False)
     job = fake_job()
-    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    learned = replace(job, agent_config=job.agent_config.with_values({"detector.name": "learned"}))
     assert learned.perception == "learned" and not learned.render_ids  # one home: the agent's
     assert job.perception == "oracle" and job.render_ids
     assert learned.config_hash != fake_job().config_hash
     with pytest.raises(ValueError, match="configuration hash|perception"):
         evaluate(learned, eps, out, progress=False)
-    with pytest.raises(ValueError, match="perception must be one of"):
-        replace(job, agent_config=replace(job.agent_config, perception="sonar"))
+    with pytest.raises(ValueError, match="DetectorConfig.name must be one of"):
+        replace(job, agent_config=job.agent_config.with_values({"detector.name": "sonar"}))
     with pytest.raises(ValueError, match="'render_ids' follows from the agent's perception"):
         replace(job, world_kwargs={"render_ids": False})
 
@@ -290,7 +290,7 @@ def test_the_world_gets_the_id_pass_of_the_perception(tmp_path):
     """The world factory receives ``render_ids`` derived from the agent's perception."""
     job = fake_job()
     assert job.make_world().render_ids is True
-    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    learned = replace(job, agent_config=job.agent_config.with_values({"detector.name": "learned"}))
     world = learned.make_world()
     assert world.render_ids is False and world.reset(fake_episodes(1)[0]).instance_ids is None
 
@@ -298,7 +298,7 @@ def test_the_world_gets_the_id_pass_of_the_perception(tmp_path):
 def test_a_job_whose_agent_ignores_the_perception_axis_fails(tmp_path):
     job = fake_job()
     # the scripted agent logs "oracle" whatever its configuration says
-    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    learned = replace(job, agent_config=job.agent_config.with_values({"detector.name": "learned"}))
     with pytest.raises(ValueError, match="agent's log says 'oracle'"):
         evaluate(learned, fake_episodes(1), tmp_path / "r.jsonl", progress=False)
 
@@ -350,5 +350,5 @@ def test_build_job_picks_the_world_by_registered_name():
         world_factory("toy")
     with pytest.raises(ValueError, match="choose the perception with --perception"):
         build_job(
-            "full", "embedded", "ci", perception="oracle", agent_overrides={"perception": "x"}
+            "full", "embedded", "ci", perception="oracle", agent_overrides={"detector.name": "x"}
         )

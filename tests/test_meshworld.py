@@ -147,7 +147,7 @@ def test_evaluate_hm3d_world_mesh_on_exported_files(exported, tmp_path, capsys):
     ):  # the planner's own rule
         build_job("full", "hm3d", "ci", **kw)
     hab = build_job("full", "hm3d", "ci", agent_overrides={"navigator.inflate_m": "0.18"}, **kw)
-    assert hab.world_config.agent_radius_m == 0.18 and hab.agent_config.inflate_m == 0.18
+    assert hab.world_config.agent_radius_m == 0.18 and hab.agent_config.navigator.inflate_m == 0.18
     out = tmp_path / "mesh.jsonl"
     args = ["--dataset", "hm3d", "--world", "mesh", "--profile", "embedded", "--split", "ci",
             "--config", "baseline", "--limit", "2", "--max-steps", "30", "--episodes-root", root,

@@ -131,9 +131,9 @@ def test_agent_config_overrides_and_its_hash_through_the_plain_form():
         ValueError, match=r"--set verify_scor=0\.7: unknown key; valid keys.*verify_score"
     ):
         apply_overrides(cfg, {"verify_scor": "0.7"})
-    with pytest.raises(ValueError, match="AgentConfig.perception must be one of"):
-        apply_overrides(cfg, {"perception": "sonar"})
-    assert apply_overrides(cfg, {"verify_score": "none"}).verify_score is None
+    with pytest.raises(ValueError, match="DetectorConfig.name must be one of"):
+        apply_overrides(cfg, {"detector.name": "sonar"})
+    assert apply_overrides(cfg, {"navigator.verify_score": "none"}).navigator.verify_score is None
     yaml = pytest.importorskip("yaml")
     back = from_dict(AgentConfig(), yaml.safe_load(dump_yaml(to_dict(cfg))))
     assert back == cfg and config_hash(back, WorldConfig()) == config_hash(cfg, WorldConfig())

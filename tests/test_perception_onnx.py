@@ -18,6 +18,7 @@ import pytest
 
 from t2nav.perception import backends
 from t2nav.perception.backends import cached_graph, padded_chunks, resolve_backend
+from t2nav.perception.config import EncoderConfig
 from t2nav.perception.encoders import EfficientNetLite0Encoder, make_encoder
 
 needs_miniworld = pytest.mark.skipif(
@@ -156,14 +157,14 @@ def test_unknown_backend_is_refused_by_name(cache):
         with pytest.raises(ValueError, match="'cuda'"):
             build(backend="cuda")
     with pytest.raises(ValueError, match="'cuda'"):
-        make_encoder("histogram", backend="cuda")
+        make_encoder(EncoderConfig("histogram", backend="cuda"))
     assert EfficientNetLite0Encoder().backend == "torch"  # the default
 
 
 def test_encoder_features_match_torch_and_do_not_depend_on_history(cache):
     crops = _crops()
     ref = EfficientNetLite0Encoder(backend="torch").encode(crops)
-    enc = make_encoder("efficientnet-lite0", backend="onnxruntime")
+    enc = make_encoder(EncoderConfig(backend="onnxruntime"))
     assert enc.backend == "onnxruntime" and len(list(cache.glob("lite0-encoder-*.onnx"))) == 1
     f = enc.encode(crops)
     assert f.shape == (3, 1280) and f.dtype == np.float32

@@ -148,10 +148,33 @@ def compare_lines(shipped: list, rerun: list, where: str) -> list[str]:
     return problems
 
 
+def recorded_backends(lines: list) -> dict[str, str]:
+    """The inference backends the lines ran with, as agent overrides.
+
+    Lines record them in ``versions`` (``detector_backend``, ``encoder_backend``); lines
+    from before the ONNX Runtime backend existed record none and ran on torch.
+
+    Raises
+    ------
+    ValueError
+        When the lines disagree on a backend (the message names both).
+
+    Introduced in notebook 06.
+    """
+    out = {}
+    for part in ("detector", "encoder"):
+        seen = {str((ln.get("versions") or {}).get(f"{part}_backend", "torch")) for ln in lines}
+        if len(seen) != 1:
+            raise ValueError(f"the lines ran with several {part} backends: {sorted(seen)}")
+        out[f"{part}.backend"] = seen.pop()
+    return out
+
+
 def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None = None) -> Rerunner:
     """The default rerunner: the lines' episodes of the shipped embedded split, rerun now.
 
-    The job is rebuilt from the lines (configuration, split, seed, perception); a changed
+    The job is rebuilt from the lines (configuration, split, seed, perception, and the
+    inference backends recorded in ``versions``: :func:`recorded_backends`); a changed
     configuration or episode data is reported as a difference in ``config_hash`` or
     ``data_hash``.
 
@@ -175,6 +198,7 @@ def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None =
             episodes_root=episodes_root,
             scenes_dir=scenes_dir,
             perception=perception,
+            agent_overrides=recorded_backends(lines),
         )
         with tempfile.TemporaryDirectory() as tmp:
             return evaluate(
