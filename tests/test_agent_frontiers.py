@@ -42,12 +42,12 @@ def test_no_frontier_in_closed_room():
     r0, c0 = occ.to_cell((-2.0, -2.0))
     r1, c1 = occ.to_cell((2.0, 2.0))
     occ.obstacle[r0 : r1 + 1, c0] = occ.obstacle[r0 : r1 + 1, c1] = True
-    assert find_frontiers(occ) == []
+    assert find_frontiers(occ, min_size=4) == []
 
 
 def scored(occ, agent_xy, **kw):
     pl = Planner()
-    fr = find_frontiers(occ)
+    fr = find_frontiers(occ, min_size=4)
     fld = pl.field_from(occ, np.asarray(agent_xy), extra_xy=np.vstack([f.cells_xy for f in fr]))
     return score_frontiers(fr, occ, fld, **kw)
 

@@ -95,14 +95,15 @@ class Blacklist:
         return len(self.regions)
 
 
-def find_frontiers(occ, window=None, min_size: int = 4) -> list[Frontier]:
+def find_frontiers(occ, window=None, *, min_size: int) -> list[Frontier]:
     """Frontier clusters of an :class:`~t2nav.mapping.occupancy.OccupancyMap`.
 
     Parameters
     ----------
     occ : OccupancyMap
     window : (row slice, col slice), optional; defaults to the explored bounding box
-    min_size : int, clusters with fewer cells are dropped (noise)
+    min_size : int, clusters with fewer cells are dropped (noise); the agent passes
+        ``NavigatorConfig.frontier_min_cells``, the one default
 
     Returns
     -------
