@@ -158,7 +158,7 @@ def test_unknown_backend_is_refused_by_name(cache):
             build(backend="cuda")
     with pytest.raises(ValueError, match="'cuda'"):
         make_encoder(EncoderConfig("histogram", backend="cuda"))
-    assert EfficientNetLite0Encoder().backend == "torch"  # the default
+    assert EfficientNetLite0Encoder().backend == resolve_backend("auto")  # EncoderConfig.backend
 
 
 def test_encoder_features_match_torch_and_do_not_depend_on_history(cache):

@@ -201,7 +201,9 @@ class EfficientNetLite0Encoder(_TorchEncoder):
     Introduced in notebook 04.
     """
 
-    def __init__(self, crop_px: int = 96, threads: int = 1, backend: str = "torch") -> None:
+    def __init__(
+        self, crop_px: int = 96, threads: int = 1, backend: str = EncoderConfig.backend
+    ) -> None:
         self.backend = resolve_backend(backend)
         self.model = efficientnet_lite0()
         self.crop_px = int(crop_px)

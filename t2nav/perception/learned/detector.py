@@ -90,11 +90,11 @@ class LearnedDetector:
     def __init__(
         self,
         weights=None,
-        threads: int = 1,
+        threads: int = DetectorConfig.threads,
         score_threshold=None,
         centre_threshold=None,
         script: bool = True,
-        backend: str = "torch",
+        backend: str = DetectorConfig.backend,
     ) -> None:
         self.backend = resolve_backend(backend)
         path = Path(weights) if weights is not None else DEFAULT_WEIGHTS
