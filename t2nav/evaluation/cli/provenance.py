@@ -31,7 +31,12 @@ from t2nav.evaluation.reporting.paper_tables import check_tables
 from t2nav.evaluation.runs.files import read_results
 from t2nav.evaluation.runs.folders import load_perceptions
 from t2nav.evaluation.runs.job import build_job
-from t2nav.evaluation.runs.provenance import Rerunner, check_commits, check_reruns
+from t2nav.evaluation.runs.provenance import (
+    Rerunner,
+    check_commits,
+    check_reruns,
+    recorded_backends,
+)
 from t2nav.evaluation.runs.resolved import write_resolved
 
 
@@ -90,9 +95,9 @@ def check_run(
 def write_configs(run_dir: str | Path) -> tuple[list[Path], list[str]]:
     """``(files written, problems)``: the resolved YAML of every result file of ``run_dir``.
 
-    Each file's job is rebuilt from its lines (configuration, split, seed, perception) as
-    reruns rebuild it; a file whose ``config_hash`` that job does not give is left alone and
-    named in the problems.
+    Each file's job is rebuilt from its lines (configuration, split, seed, perception and the
+    recorded inference backends) as reruns rebuild it; a file whose ``config_hash`` that job
+    does not give is left alone and named in the problems.
 
     Introduced in notebook 06.
     """
@@ -106,7 +111,14 @@ def write_configs(run_dir: str | Path) -> tuple[list[Path], list[str]]:
             if label != "embedded" or not split:
                 problems.append(f"{path}: split {lines[0]['split']!r} is not the embedded dataset")
                 continue
-            job = build_job(cfg, "embedded", split, int(lines[0]["seed"]), perception=perception)
+            job = build_job(
+                cfg,
+                "embedded",
+                split,
+                int(lines[0]["seed"]),
+                perception=perception,
+                agent_overrides=recorded_backends(lines),
+            )
             if job.config_hash != lines[0]["config_hash"]:
                 problems.append(
                     f"{path}: field 'config_hash' is {lines[0]['config_hash']!r}, this kit's "
