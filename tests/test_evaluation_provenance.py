@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import subprocess
-import sys
 import tempfile
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from fakes import fake_episodes, fake_job
 
 from t2nav.evaluation import cli_provenance, cli_reproduce
 from t2nav.evaluation import result_files as RF
@@ -18,9 +18,6 @@ from t2nav.evaluation.gitinfo import RunProvenance, commit_known, is_ancestor, r
 from t2nav.evaluation.provenance import check_run, strata, stratified_sample
 from t2nav.evaluation.runner import evaluate
 from t2nav.evaluation.tables import write_tables
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_evaluation_fakes import fake_episodes, fake_job  # noqa: E402
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 N = 10

@@ -11,18 +11,14 @@ from __future__ import annotations
 
 import dataclasses
 import importlib.util
-import sys
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
+from fakes import NoIdWorld
 
 from t2nav.evaluation import result_files as RF
 from t2nav.evaluation import results as R
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_agent_verification import NoIdWorld  # noqa: E402
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 

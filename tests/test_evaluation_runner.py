@@ -9,18 +9,10 @@ import subprocess
 import sys
 import time
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
-
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
-from t2nav.evaluation.logs import read_log
-from t2nav.evaluation.runner import evaluate
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_evaluation_fakes import (  # noqa: E402
+from fakes import (
     FakeWorld,
     ScriptedAgent,
     fake_episodes,
@@ -28,7 +20,10 @@ from test_evaluation_fakes import (  # noqa: E402
     scripted_run_episode,
 )
 
-TESTS_DIR = Path(__file__).resolve().parent
+from t2nav.evaluation import result_files as RF
+from t2nav.evaluation import results as R
+from t2nav.evaluation.logs import read_log
+from t2nav.evaluation.runner import evaluate
 
 
 def _det(lines):
@@ -129,9 +124,7 @@ def test_bad_arguments_raise(tmp_path):
 
 
 _CHILD = """
-import sys
-sys.path.insert(0, {tests!r})
-from test_evaluation_fakes import fake_episodes, fake_job
+from fakes import fake_episodes, fake_job
 from t2nav.evaluation.runner import evaluate
 evaluate(fake_job(step_sleep_s=0.01), fake_episodes({n}), {out!r}, workers={workers},
          progress=False)
@@ -139,11 +132,13 @@ evaluate(fake_job(step_sleep_s=0.01), fake_episodes({n}), {out!r}, workers={work
 
 
 @pytest.mark.parametrize("workers", [1, 2])
-def test_kill_mid_run_then_resume_equals_uninterrupted_run(tmp_path, workers):
+def test_kill_mid_run_then_resume_equals_uninterrupted_run(tmp_path, workers, subprocess_env):
     n = 8
     out = tmp_path / "killed.jsonl"
-    code = _CHILD.format(tests=str(TESTS_DIR), n=n, out=str(out), workers=workers)
-    proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+    code = _CHILD.format(n=n, out=str(out), workers=workers)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code], start_new_session=True, env=subprocess_env
+    )
     try:
         for _ in range(6000):  # wait (up to about a minute) for two finished episodes
             if len(RF.read_results(out)) >= 2 or proc.poll() is not None:
@@ -185,7 +180,7 @@ def test_dask_local_cluster_gives_the_same_lines(tmp_path):
 def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
     """The real T2NavAgent and run_episode through the runner (toy ray-cast world)."""
     pytest.importorskip("torch")
-    from test_evaluation_fakes import toy_episodes, toy_world
+    from fakes import toy_episodes, toy_world
 
     from t2nav.agent.config import AgentConfig
     from t2nav.evaluation.factories import t2nav_agent

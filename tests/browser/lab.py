@@ -1,4 +1,4 @@
-"""JupyterLab on loopback and a headless Chromium driving it, for tests/test_browser.py."""
+"""JupyterLab on loopback and a headless Chromium driving it, for tests/test_course_browser.py."""
 
 from __future__ import annotations
 

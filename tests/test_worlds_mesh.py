@@ -1,7 +1,7 @@
 """MeshWorld-specific checks on the exported ci houses.
 
 The generic World behaviour (reset, forward, turns, collisions, depth range, goal image,
-category table, episode end) is in tests/test_world_conformance.py. Here: agreement with
+category table, episode end) is in tests/test_worlds_conformance.py. Here: agreement with
 MiniHouseWorld (depth, ids, and the objects' colours that decide re-identification), the
 mesh geodesic, the navigability error, and NavMap's sliding on hand-computed geometry.
 """

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
+from fakes import NoIdWorld
 
 from t2nav.agent import AgentConfig, T2NavAgent, run_episode
 from t2nav.core.contracts import Action
@@ -94,26 +93,6 @@ class ColourKeyDetector:
             if mask.sum() >= 4:
                 out.append(Detection(mask=mask, label=label.split("#")[0], score=0.9))
         return out
-
-
-class NoIdWorld:
-    """The toy world with its id pass and category table withheld (``render_ids=False``)."""
-
-    def __init__(self, world) -> None:
-        self.world = world
-
-    def _strip(self, obs):
-        goal = dataclasses.replace(obs.goal, instance_ids=None)
-        return dataclasses.replace(obs, instance_ids=None, categories={}, goal=goal)
-
-    def reset(self, episode):
-        return self._strip(self.world.reset(episode))
-
-    def step(self, action):
-        return self._strip(self.world.step(action))
-
-    def __getattr__(self, name):
-        return getattr(self.world, name)
 
 
 @pytest.mark.parametrize("name", ["baseline", "full"])

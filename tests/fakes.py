@@ -4,11 +4,15 @@ Nothing here is a result: the fake world is an empty 10 m x 10 m room whose geod
 distance is the Euclidean one, and the scripted agent walks a seeded random prefix and then
 straight to the goal. They exist so that the runner's bookkeeping (resume, crash safety,
 determinism across workers, Dask) can be tested without MiniWorld or the real agent.
-Module-level definitions so that ``spawn`` workers and subprocesses can import them.
+:class:`NoIdWorld` wraps any world and withholds its id pass (the verification and
+reproduce tests). Module-level definitions so that ``spawn`` workers and subprocesses can
+import them (``tests/`` is on ``sys.path``: see ``tests/conftest.py``); ``test_fakes.py``
+checks the scaffolding itself.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -207,31 +211,6 @@ def fake_job(tmp_log_dir=None, seed: int = 0, **world_kwargs):
     )
 
 
-# ----------------------------------------------------------------- checks of the scaffolding
-
-
-def test_fake_world_moves_and_measures():
-    ep = fake_episodes(1)[0]
-    w = FakeWorld()
-    w.reset(ep)
-    p0 = w.agent_position()
-    w.step(Action.MOVE_FORWARD)
-    assert np.isclose(np.linalg.norm(w.agent_position() - p0), 0.25)
-    w.step(Action.STOP)
-    assert w.episode_over
-
-
-def test_scripted_agent_reaches_goal_mostly():
-    eps = fake_episodes(8)
-    dists = []
-    for ep in eps:
-        w = FakeWorld()
-        out = scripted_run_episode(w, ep, ScriptedAgent(), seed=0)
-        assert out.actions[-1] == int(Action.STOP)
-        dists.append(w.geodesic_distance_to_goal())
-    assert min(dists) < 0.2 and max(dists) < 1.0
-
-
 def toy_world(world_config, **kwargs):
     """World factory: the agent package's two-room ray-cast test world (not a benchmark)."""
     from t2nav.worlds.toyworld import two_room_world
@@ -247,3 +226,23 @@ def toy_episodes() -> list:
     for ep in eps:
         ep.scene_id = "toy_two_rooms"
     return eps
+
+
+class NoIdWorld:
+    """The toy world with its id pass and category table withheld (``render_ids=False``)."""
+
+    def __init__(self, world) -> None:
+        self.world = world
+
+    def _strip(self, obs):
+        goal = dataclasses.replace(obs.goal, instance_ids=None)
+        return dataclasses.replace(obs, instance_ids=None, categories={}, goal=goal)
+
+    def reset(self, episode):
+        return self._strip(self.world.reset(episode))
+
+    def step(self, action):
+        return self._strip(self.world.step(action))
+
+    def __getattr__(self, name):
+        return getattr(self.world, name)

@@ -3,7 +3,7 @@
 The HM3D check runs only where habitat-sim imports. The rest runs the adapter against a
 stand-in module that tests its glue only (see the comment above ``_fake_habitat_sim``): it is
 not habitat-sim. The shared loader is tested on real-format (HM3D v3 style) files in
-test_episodes.py.
+test_worlds_episodes.py.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import types
 
 import numpy as np
 import pytest
-from test_episodes import split_content, write_split
+from test_worlds_episodes import split_content, write_split
 
 from t2nav.core.contracts import Action
 from t2nav.core.frames import yaw_to_quaternion
@@ -77,7 +77,7 @@ def test_habitat_world_on_hm3d_episode():  # pragma: no cover - needs habitat-si
 # settings passed through, the temporary goal sensors, the category table, depth clipping,
 # the episode-frame pose, STOP and the budget); it cannot catch a wrong use of the real API.
 # The real checks are test_habitat_world_on_hm3d_episode above and the conformance suite
-# (tests/test_world_conformance.py), both run where habitat-sim imports.
+# (tests/test_worlds_conformance.py), both run where habitat-sim imports.
 
 WALL_M = 0.3
 
