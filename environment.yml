@@ -41,6 +41,7 @@ dependencies:
       - nbconvert>=7.0
       - dask[distributed]>=2023.1
       - pytest>=7.0
+      - pytest-xdist>=3.0
       - ruff>=0.5
       - pyyaml>=6.0
       - import-linter>=2.1

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Provenance of the shipped results (data/results): recorded commits are in the history with a
 # clean tree, a stratified sample (>= 8 episodes per configuration) reruns line for line, and
-# the shipped tables regenerate byte for byte. Skips, exiting 0, only when no shipped results
-# of the current result schema exist, and says why.
+# the shipped tables regenerate byte for byte. This is the one copy of the rerun (./test.sh
+# --full runs it; tests/test_evaluation_shipped.py checks only the cheap parts). Skips, exiting
+# 0, only when no shipped results of the current result schema exist, and says why.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}

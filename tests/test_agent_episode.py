@@ -84,7 +84,6 @@ def test_reset_needs_the_category_table():
         ag.reset(obs)
 
 
-@pytest.mark.slow
 def test_ci_episodes_in_minihouse():
     if importlib.util.find_spec("miniworld") is None:  # importing it here would pick a display
         pytest.skip("MiniWorld is not installed (pip install miniworld, or ./setup.sh)")
@@ -115,7 +114,6 @@ def test_ci_episodes_in_minihouse():
     assert s["episodes"] == 2 and "success_1m" in s and "spl_1m" in s
 
 
-@pytest.mark.slow
 def test_learned_perception_episode_without_the_id_pass():
     if importlib.util.find_spec("miniworld") is None:
         pytest.skip("MiniWorld is not installed (pip install miniworld, or ./setup.sh)")

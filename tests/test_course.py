@@ -260,7 +260,6 @@ def test_course_cli_help_and_unknown_action(capsys):
     assert "--fast" in capsys.readouterr().out
 
 
-@pytest.mark.slow
 def test_course_build_renders_the_tour_with_outputs(tmp_path):
     pytest.importorskip("nbclient")
     pytest.importorskip("nbconvert")

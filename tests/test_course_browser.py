@@ -38,7 +38,7 @@ def _notebooks() -> list[Path]:
 
 NOTEBOOKS = _notebooks()
 WHY_NOT = missing_prerequisite(JUPYTER)
-pytestmark = [pytest.mark.slow, pytest.mark.skipif(bool(WHY_NOT), reason=WHY_NOT)]
+pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(WHY_NOT), reason=WHY_NOT)]
 
 
 @pytest.fixture(scope="module")

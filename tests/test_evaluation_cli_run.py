@@ -20,7 +20,6 @@ def test_help_and_missing_episode(capsys):
         main([])  # --episode is required
 
 
-@pytest.mark.slow
 def test_run_one_ci_episode(tmp_path, capsys):
     if importlib.util.find_spec("miniworld") is None:  # importing it here would pick a display
         pytest.skip("MiniWorld is not installed (pip install miniworld, or ./setup.sh)")

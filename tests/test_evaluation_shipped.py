@@ -3,29 +3,25 @@
 ``data/results/<label>_<split>/<perception>/<config>.jsonl`` are the per-episode results of
 ``t2nav reproduce``. When run folders of the current result schema are shipped, each must:
 hold all four configurations under both perceptions on the same episodes, with consistent
-counts; name a commit of this repository's history computed from a clean tree; regenerate
-its tables byte for byte; and (slow) rerun a stratified sample line for line. Older shipped
-results (schema 1, benchmark v1) are not checked: the tests skip and say so.
+counts; name a commit of this repository's history computed from a clean tree; and regenerate
+its tables byte for byte. The heavy check, rerunning a stratified sample line for line, has
+one home: ``.ci/provenance.sh`` (run by ``./test.sh --full`` and CI). Older shipped results
+(schema 1, benchmark v1) are not checked: the tests skip and say so.
 """
 
 from __future__ import annotations
-
-import importlib.util
-import os
 
 import pytest
 
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation import results as R
 from t2nav.evaluation.cli_provenance import current_runs
-from t2nav.evaluation.provenance import check_commits, check_reruns, check_tables
+from t2nav.evaluation.provenance import check_commits, check_tables
 from t2nav.evaluation.runs import load_perceptions
 
 ROOT = DATA_DIR / "results"
 CONFIGS = ("baseline", "term", "tslc", "full")
 RUNS, WHY = current_runs(ROOT)
-#: Episodes rerun per configuration here (CI's .ci/provenance.sh reruns 8).
-N_RERUN = 1 if os.environ.get("T2NAV_FAST", "1") != "0" else 8
 
 pytestmark = pytest.mark.skipif(
     not RUNS,
@@ -62,13 +58,3 @@ def test_shipped_lines_name_a_clean_commit_and_tables_regenerate(run):
     runs = load_perceptions(run)
     assert check_commits(runs) == []
     assert check_tables(run) == []
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("run", RUNS, ids=lambda r: r.name)
-def test_shipped_sample_reruns_identically(run):
-    if importlib.util.find_spec("miniworld") is None:  # importing it needs headless pyglet
-        pytest.skip("MiniWorld is not installed: pip install 't2nav[sim]'")
-    pytest.importorskip("torch")
-    runs = load_perceptions(run)
-    assert check_reruns(runs, per_config=N_RERUN) == []
