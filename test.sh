@@ -22,6 +22,7 @@ case "${1:-}" in
 esac
 BIN=.venv/bin
 export MPLBACKEND=Agg
+[ "$FULL" -eq 1 ] || STAGE_BUDGET_MIN=15
 # shellcheck source=.ci/stages.sh
 source .ci/stages.sh
 # -rs: every skip is listed with its reason. -n 2 --dist loadfile: two workers, each test module

@@ -2,6 +2,7 @@
 #   stage NAME        starts stage NAME (ends the previous one); prints "=== NAME"
 #   stage_skip NAME WHY   records a stage that did not run, and why (shown in the summary)
 #   stages_done       ends the last stage
+#   STAGE_BUDGET_MIN=N  (optional) the summary says whether the total stayed within N minutes
 # On exit, the outermost script prints every stage's duration (nested scripts' stages
 # indented under theirs) and the total; a stage still running when the script exits is
 # marked FAILED. Works under `set -e`: stages are plain commands, not wrapped in `||`.
@@ -16,8 +17,8 @@ _STAGE_T0=$(date +%s)
 _STAGE_NAME=""
 _STAGE_START=0
 
-_stage_record() {  # start depth seconds status name
-  printf '%s|%s|%s|%s|%s\n' "$1" "$2" "$3" "$4" "$5" >> "$T2NAV_STAGE_FILE"
+_stage_record() {  # start depth seconds status name ('|' separates the fields)
+  printf '%s|%s|%s|%s|%s\n' "$1" "$2" "$3" "${4//|//}" "${5//|//}" >> "$T2NAV_STAGE_FILE"
 }
 
 _stage_close() {  # status
@@ -62,6 +63,13 @@ _stages_summary() {
     printf '%-64s %8s %7s  %s\n' "total" "$total" \
       "$(awk -v s="$total" 'BEGIN { printf "%.1f", s / 60 }')" \
       "$([ "$rc" -eq 0 ] && echo ok || echo "FAILED (exit $rc)")"
+    if [ -n "${STAGE_BUDGET_MIN:-}" ]; then
+      if [ "$total" -le $(( STAGE_BUDGET_MIN * 60 )) ]; then
+        echo "within the budget of $STAGE_BUDGET_MIN min"
+      else
+        echo "WARNING: over the budget of $STAGE_BUDGET_MIN min by $(( total - STAGE_BUDGET_MIN * 60 )) s"
+      fi
+    fi
     rm -f "$T2NAV_STAGE_FILE"
   fi
   exit "$rc"
