@@ -58,8 +58,15 @@ def fake_episodes(n: int = 6, seed: int = 0) -> list[FakeEpisode]:
 class FakeWorld:
     """An empty room: forward 0.25 m, turns 30 deg, geodesic = Euclidean distance in x-z."""
 
-    def __init__(self, world_config=None, step_sleep_s: float = 0.0, max_steps: int = 200):
+    def __init__(
+        self,
+        world_config=None,
+        step_sleep_s: float = 0.0,
+        max_steps: int = 200,
+        render_ids: bool = True,
+    ):
         self.config = world_config
+        self.render_ids = bool(render_ids)
         self.step_sleep_s = float(step_sleep_s)
         self.max_steps = int(max_steps)
         self.closed = False
@@ -72,11 +79,12 @@ class FakeWorld:
         g = self._goal - self._xz0
         goal_ep = [c * g[0] + s * g[1], -s * g[0] + c * g[1]]
         zeros = np.zeros((4, 4), np.float32)
-        goal = GoalImage(self._img, zeros, zeros.astype(np.int32), 79.0)
+        ids = zeros.astype(np.int32) if self.render_ids else None
+        goal = GoalImage(self._img, zeros, ids, 79.0)
         return Observation(
             self._img,
             zeros,
-            zeros.astype(np.int32),
+            ids,
             pose,
             goal,
             collided=False,
@@ -125,7 +133,7 @@ class FakeWorld:
 
 
 def fake_world(world_config, **kwargs) -> FakeWorld:
-    """World factory for :class:`t2nav.evaluation.job.EvalJob`."""
+    """World factory for :class:`t2nav.evaluation.runs.job.EvalJob`."""
     return FakeWorld(world_config, **kwargs)
 
 
@@ -170,7 +178,7 @@ class ScriptedAgent:
 
 
 def scripted_agent(agent_config, world_config) -> ScriptedAgent:
-    """Agent factory for :class:`t2nav.evaluation.job.EvalJob`."""
+    """Agent factory for :class:`t2nav.evaluation.runs.job.EvalJob`."""
     return ScriptedAgent(agent_config, world_config)
 
 
@@ -194,7 +202,7 @@ def scripted_run_episode(world, episode, agent, seed: int = 0) -> EpisodeRecord:
 def fake_job(tmp_log_dir=None, seed: int = 0, **world_kwargs):
     """An :class:`EvalJob` on the fake world with the scripted agent."""
     from t2nav.agent.config import AgentConfig
-    from t2nav.evaluation.job import EvalJob
+    from t2nav.evaluation.runs.job import EvalJob
     from t2nav.worlds.config import WorldConfig
 
     return EvalJob(
@@ -211,16 +219,17 @@ def fake_job(tmp_log_dir=None, seed: int = 0, **world_kwargs):
     )
 
 
-def toy_world(world_config, **kwargs):
+def toy_world(world_config, render_ids: bool = True):
     """World factory: the agent package's two-room ray-cast test world (not a benchmark)."""
-    from t2nav.worlds.toyworld import two_room_world
+    from t2nav.worlds.toy import two_room_world
 
+    assert render_ids, "the toy world always renders its id pass: oracle perception only"
     return two_room_world(world_config)[0]
 
 
 def toy_episodes() -> list:
     """The toy world's episodes, with the ``scene_id`` the runner keys lines by."""
-    from t2nav.worlds.toyworld import two_room_world
+    from t2nav.worlds.toy import two_room_world
 
     eps = two_room_world()[1]
     for ep in eps:

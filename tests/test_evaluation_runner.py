@@ -20,10 +20,10 @@ from fakes import (
     scripted_run_episode,
 )
 
-from t2nav.evaluation import result_files as RF
-from t2nav.evaluation import results as R
-from t2nav.evaluation.logs import read_log
-from t2nav.evaluation.runner import evaluate
+from t2nav.evaluation.runs import files as RF
+from t2nav.evaluation.runs import lines as R
+from t2nav.evaluation.runs.logs import read_log
+from t2nav.evaluation.runs.runner import evaluate
 
 
 def _det(lines):
@@ -125,7 +125,7 @@ def test_bad_arguments_raise(tmp_path):
 
 _CHILD = """
 from fakes import fake_episodes, fake_job
-from t2nav.evaluation.runner import evaluate
+from t2nav.evaluation.runs.runner import evaluate
 evaluate(fake_job(step_sleep_s=0.01), fake_episodes({n}), {out!r}, workers={workers},
          progress=False)
 """
@@ -183,8 +183,8 @@ def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
     from fakes import toy_episodes, toy_world
 
     from t2nav.agent.config import AgentConfig
-    from t2nav.evaluation.factories import t2nav_agent
-    from t2nav.evaluation.job import EvalJob
+    from t2nav.evaluation.runs.job import EvalJob
+    from t2nav.evaluation.runs.worlds import t2nav_agent
     from t2nav.worlds.config import WorldConfig
 
     job = EvalJob("full", AgentConfig(), WorldConfig(max_steps=120), "toy", 0, toy_world, {},
@@ -196,7 +196,7 @@ def test_real_agent_on_the_toy_world_is_deterministic_across_workers(tmp_path):
 
 
 def test_lines_from_changed_episode_data_are_refused(tmp_path):
-    from t2nav.evaluation.episode_data import data_hashes, episode_key
+    from t2nav.evaluation.runs.datasets import data_hashes, episode_key
 
     class _DS:
         def __init__(self, eps):
@@ -237,7 +237,7 @@ def test_an_episode_function_must_return_a_record(tmp_path):
 
 
 def test_lines_record_the_commit_the_run_started_from(tmp_path):
-    from t2nav.evaluation.gitinfo import run_provenance
+    from t2nav.evaluation.runs.gitinfo import run_provenance
 
     prov = run_provenance([tmp_path])
     lines = evaluate(fake_job(), fake_episodes(2), tmp_path / "r.jsonl", progress=False)
@@ -269,21 +269,81 @@ def test_other_perception_in_file_is_refused(tmp_path):
     out = tmp_path / "r.jsonl"
     evaluate(fake_job(), eps, out, progress=False)
     job = fake_job()
-    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"),
-                      perception="learned")  # fmt: skip
+    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    assert learned.perception == "learned" and not learned.render_ids  # one home: the agent's
+    assert job.perception == "oracle" and job.render_ids
     assert learned.config_hash != fake_job().config_hash
     with pytest.raises(ValueError, match="configuration hash|perception"):
         evaluate(learned, eps, out, progress=False)
     with pytest.raises(ValueError, match="perception must be one of"):
-        replace(fake_job(), perception="sonar")
-    with pytest.raises(ValueError, match="agent configuration says 'oracle'"):
-        replace(fake_job(), perception="learned")
+        replace(job, agent_config=replace(job.agent_config, perception="sonar"))
+    with pytest.raises(ValueError, match="'render_ids' follows from the agent's perception"):
+        replace(job, world_kwargs={"render_ids": False})
+
+
+def test_the_world_gets_the_id_pass_of_the_perception(tmp_path):
+    """The world factory receives ``render_ids`` derived from the agent's perception."""
+    job = fake_job()
+    assert job.make_world().render_ids is True
+    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
+    world = learned.make_world()
+    assert world.render_ids is False and world.reset(fake_episodes(1)[0]).instance_ids is None
 
 
 def test_a_job_whose_agent_ignores_the_perception_axis_fails(tmp_path):
     job = fake_job()
-    learned = replace(
-        job, agent_config=replace(job.agent_config, perception="learned"), perception="learned"
-    )  # fmt: skip; the scripted agent logs "oracle"
+    # the scripted agent logs "oracle" whatever its configuration says
+    learned = replace(job, agent_config=replace(job.agent_config, perception="learned"))
     with pytest.raises(ValueError, match="agent's log says 'oracle'"):
         evaluate(learned, fake_episodes(1), tmp_path / "r.jsonl", progress=False)
+
+
+def test_each_result_file_has_its_resolved_config_whose_hash_is_the_lines(tmp_path):
+    pytest.importorskip("yaml")
+    from dataclasses import replace as dc_replace
+
+    from t2nav.core.overrides import apply_overrides
+    from t2nav.evaluation.runs.resolved import config_path, hash_of, read_resolved
+
+    job = fake_job()
+    job = dc_replace(job, agent_config=apply_overrides(job.agent_config, {"tslc.theta_w": "3"}))
+    out = tmp_path / "full.jsonl"
+    lines = evaluate(job, fake_episodes(2), out, progress=False)
+    path = config_path(out)
+    assert path == tmp_path / "full.config.yaml" and path.is_file()
+    doc = read_resolved(path)
+    assert doc["agent"]["tslc"]["theta_w"] == 3.0 and doc["world"] == to_plain(job.world_config)
+    assert {ln["config_hash"] for ln in lines} == {doc["config_hash"]} == {hash_of(doc)}
+    doc["agent"]["tslc"]["theta_w"] = 2.0
+    assert hash_of(doc) != lines[0]["config_hash"]
+
+
+def to_plain(config):
+    from t2nav.core.overrides import to_dict
+
+    return to_dict(config)
+
+
+def test_evaluate_set_names_an_unknown_key(capsys):
+    from t2nav.evaluation.cli.evaluate import main
+
+    rc = main(["--split", "ci", "--config", "full", "--set", "verify_scor=0.7", "--no-progress"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "verify_scor=0.7: unknown key" in err and "verify_score" in err
+
+
+def test_build_job_picks_the_world_by_registered_name():
+    from t2nav.evaluation.runs.job import build_job
+    from t2nav.evaluation.runs.worlds import minihouse_world, world_factory
+
+    job = build_job("term", "embedded", "ci", perception="learned", agent_overrides={})
+    assert job.world_factory is minihouse_world and job.perception == "learned"
+    assert not job.render_ids and job.agent_config.use_term and not job.agent_config.use_tslc
+    with pytest.raises(ValueError, match="world 'sonar' is not registered.*minihouse"):
+        world_factory("sonar")
+    with pytest.raises(ValueError, match="'toy' is registered but has no evaluation factory"):
+        world_factory("toy")
+    with pytest.raises(ValueError, match="choose the perception with --perception"):
+        build_job(
+            "full", "embedded", "ci", perception="oracle", agent_overrides={"perception": "x"}
+        )

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from typing import Any
 
 from t2nav.core.record import AgentLog, LoopEvent, StepRecord
-from t2nav.navigation.navigator import Decision
+from t2nav.navigation.decision import Decision
 
 __all__ = ["STEP_PARTS", "TIMING_PARTS", "loop_event", "new_log", "rounded", "step_record"]
 
@@ -56,10 +56,10 @@ def new_log(config, encoder: str, seed: int, goal_graph: dict[str, Any], goal_s:
             "use_term": config.use_term,
             "use_tslc": config.use_tslc,
             "encoder": encoder,
-            "perception": config.perception,
+            "perception": config.detector.name,
             "verify_score": config.verify_threshold(),
         },
-        perception=config.perception,
+        perception=config.detector.name,
         seed=int(seed),
         goal_graph=goal_graph,
         goal_encode_s=round(goal_s, 4),

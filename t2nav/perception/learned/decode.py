@@ -1,4 +1,4 @@
-"""Head outputs to :class:`~t2nav.perception.detectors.Detection` s (Panoptic-DeepLab grouping).
+"""Head outputs to :class:`~t2nav.perception.types.Detection` s (Panoptic-DeepLab grouping).
 
 Steps, for one frame:
 
@@ -26,9 +26,9 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from t2nav.perception.detectors import Detection
 from t2nav.perception.learned.config import ModelConfig
 from t2nav.perception.learned.targets import STRIDE, upsample
+from t2nav.perception.types import Detection
 
 __all__ = ["decode", "find_centres"]
 
@@ -44,12 +44,14 @@ def find_centres(heat: torch.Tensor, threshold: float, top_k: int) -> tuple:
     flat = torch.nonzero(peaks.reshape(-1)).view(-1)
     scores = heat.reshape(-1)[flat]
     order = torch.argsort(-scores, stable=True)
+    cells = flat.tolist()
     kept: list[int] = []
+    kept_cells: list[tuple[int, int]] = []
     for i in order.tolist():  # plateaus (equal neighbours) give one centre, not several
-        r, c = divmod(int(flat[i]), w4)
-        if all(max(abs(r - rr), abs(c - cc)) > 2 for rr, cc in (divmod(int(flat[j]), w4)
-                                                                 for j in kept)):  # fmt: skip
+        r, c = divmod(cells[i], w4)
+        if all(max(abs(r - rr), abs(c - cc)) > 2 for rr, cc in kept_cells):
             kept.append(i)
+            kept_cells.append((r, c))
         if len(kept) == top_k:
             break
     keep = torch.tensor(kept, dtype=torch.long)
@@ -57,8 +59,13 @@ def find_centres(heat: torch.Tensor, threshold: float, top_k: int) -> tuple:
     return scores, flat // w4, flat % w4
 
 
-def decode(out: dict, size: tuple[int, int], categories, cfg: ModelConfig | None = None,
-           index: int = 0) -> list[Detection]:  # fmt: skip
+def decode(
+    out: dict,
+    size: tuple[int, int],
+    categories,
+    cfg: ModelConfig | None = None,
+    index: int = 0,
+) -> list[Detection]:
     """Detections of frame ``index`` of a batch of network outputs.
 
     Parameters
@@ -100,12 +107,13 @@ def decode(out: dict, size: tuple[int, int], categories, cfg: ModelConfig | None
     mean /= count.clamp(min=1)[:, None]
     conf, best = mean.max(1)
     min_px = max(int(cfg.min_pixels_fraction * h * w), 4)
+    counts, confs, bests, peaks = count.tolist(), conf.tolist(), best.tolist(), cscore.tolist()
     found = []
     for k in range(n_k):
-        if int(count[k]) < min_px:
+        if counts[k] < min_px:
             continue
-        c = int(best[k])
-        score = float(conf[k]) * min(max(float(cscore[k]), 0.0), 1.0)
+        c = bests[k]
+        score = confs[k] * min(max(peaks[k], 0.0), 1.0)
         if score < cfg.score_threshold:
             continue
         pix = fg_np[assign_np == k]

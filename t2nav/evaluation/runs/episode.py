@@ -1,0 +1,177 @@
+"""One episode -> one result line: a fresh agent, the record, metrics from the world.
+
+- **Metrics** come from the world, not from the agent's log
+  (:func:`t2nav.evaluation.metrics.episode.record_metrics`): d0 is the world's geodesic
+  distance from the first recorded position, the final distance from the last one, path
+  length sums the recorded world positions, success needs STOP as the last action.
+- The episode function returns a typed :class:`~t2nav.core.record.EpisodeRecord`; every
+  field of the line is read from it by name (loop detections: ``agent.loop_detections``).
+- Floats are rounded to 6 decimals (micrometres); an unreachable distance (inf) is written
+  as ``null`` so that lines stay JSON.
+- **Schema 2 fields**: ``perception`` is the job's (and must be what the agent's log says),
+  ``stop_kind`` the log's (an agent that stopped but left it at ``"none"`` gets it from its
+  last accepted verification), ``lookalike`` the episode's ``info["lookalike"]`` (False when
+  absent), the loop ground truth from the world positions (:mod:`t2nav.evaluation.metrics.loops`),
+  and ``git_commit`` / ``tree_clean`` as recorded when the run started.
+- **Logs** (optional, ``EvalJob.log_dir``): the slimmed record (:mod:`t2nav.evaluation.runs.logs`).
+
+Introduced in notebook 06.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from t2nav.core.record import EpisodeRecord
+from t2nav.evaluation.metrics.episode import record_metrics
+from t2nav.evaluation.metrics.loops import loop_truth
+from t2nav.evaluation.runs.datasets import episode_key
+from t2nav.evaluation.runs.lines import inference_backends, make_line, package_versions
+from t2nav.evaluation.runs.logs import write_log
+
+
+def _round(v: Any) -> Any:
+    """Floats to 6 decimals (micrometres); inf/NaN (unreachable) to None so lines stay JSON."""
+    if isinstance(v, float):
+        return round(v, 6) if np.isfinite(v) else None
+    return v
+
+
+def stop_kind(record: EpisodeRecord) -> str:
+    """``verified``, ``final_guess`` or ``none``: how the episode ended.
+
+    The agent's ``AgentLog.stop_kind``; when an agent stopped but left it at ``"none"``, the
+    kind of its last accepted :class:`~t2nav.core.record.Verification` (a STOP without one
+    counts as ``final_guess``: no threshold was passed).
+
+    Raises
+    ------
+    ValueError
+        If the log says the agent stopped but the episode did not end with STOP.
+
+    Introduced in notebook 06.
+    """
+    kind = record.agent.stop_kind
+    if not record.stopped:
+        if kind != "none":
+            raise ValueError(f"episode {record.episode_id}: stop_kind {kind!r} without STOP")
+        return "none"
+    if kind != "none":
+        return kind
+    accepted = [v for v in record.agent.verifications if v.accepted]
+    return "verified" if accepted and not accepted[-1].final_guess else "final_guess"
+
+
+def play(job, world, episode):
+    """Run ``episode`` with a fresh agent of ``job`` in ``world``.
+
+    Returns
+    -------
+    (agent, record, wall_s): the agent after the episode, its
+    :class:`~t2nav.core.record.EpisodeRecord` and the episode's wall time in seconds.
+
+    Raises
+    ------
+    TypeError
+        If ``job.episode_fn`` does not return an :class:`~t2nav.core.record.EpisodeRecord`.
+    ValueError
+        If the agent's log names another perception than the job's.
+
+    Introduced in notebook 06.
+    """
+    agent = job.agent_factory(job.agent_config, job.world_config)
+    t0 = time.perf_counter()
+    record = job.episode_fn(world, episode, agent, seed=job.seed)
+    wall = time.perf_counter() - t0
+    if not isinstance(record, EpisodeRecord):
+        raise TypeError(
+            f"episode_fn {getattr(job.episode_fn, '__name__', job.episode_fn)!r} returned "
+            f"{type(record).__name__}; it must return a t2nav.core.record.EpisodeRecord"
+        )
+    if record.agent.perception != job.perception:
+        raise ValueError(
+            f"the job runs perception {job.perception!r} but the agent's log says "
+            f"{record.agent.perception!r}: its agent factory ignores the perception axis"
+        )
+    return agent, record, wall
+
+
+def result_line(
+    job,
+    world,
+    episode,
+    record: EpisodeRecord,
+    wall_s: float,
+    distractors: int = 0,
+    data_hash: str = "",
+    provenance: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The result line of ``episode``'s ``record`` (metrics from ``world``).
+
+    Parameters
+    ----------
+    job : EvalJob
+    world : World the episode ran in (still on that episode)
+    episode : the episode
+    record : its EpisodeRecord; wall_s : its wall time, seconds
+    distractors : int, other same-category objects in the goal's house
+    data_hash : str, hash of the episode's data
+        (:func:`~t2nav.evaluation.runs.datasets.data_hashes`)
+    provenance : dict with ``git_commit`` and ``tree_clean`` (None: both None)
+
+    Introduced in notebook 06.
+    """
+    key = episode_key(episode)
+    m = record_metrics(world, record)
+    loops = loop_truth(record.positions, [e.t for e in record.agent.loop_detections])
+    provenance = provenance or {}
+    info = getattr(episode, "info", None) or {}
+    return make_line(
+        episode_id=str(episode.episode_id),
+        scene_id=key.rsplit("/", 1)[0],
+        object_category=str(getattr(episode, "object_category", "")),
+        split=job.split,
+        config=job.config,
+        config_hash=job.config_hash,
+        seed=int(job.seed),
+        perception=job.perception,
+        stop_kind=stop_kind(record),
+        loop_detections=loops.detections,
+        loop_detections_true=loops.detections_true,
+        loop_true_events=len(loops.events),
+        loop_events_detected=loops.events_detected,
+        distractors=int(distractors),
+        lookalike=bool(info.get("lookalike", False)),
+        data_hash=str(data_hash),
+        git_commit=provenance.get("git_commit"),
+        tree_clean=provenance.get("tree_clean"),
+        wall_time_s=round(wall_s, 3),
+        versions={**package_versions(), **inference_backends(job.agent_config)},
+        **{k: _round(v) for k, v in m.items()},
+    )
+
+
+def run_one(
+    job,
+    world,
+    episode,
+    distractors: int = 0,
+    data_hash: str = "",
+    provenance: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Run ``episode`` with a fresh agent in ``world``; return its result line.
+
+    :func:`play`, then :func:`result_line`; with ``job.log_dir`` the slimmed record is written
+    too (:func:`t2nav.evaluation.runs.logs.write_log`). The job is an
+    :class:`~t2nav.evaluation.runs.job.EvalJob`, the world built by its ``make_world``.
+
+    Introduced in notebook 06.
+    """
+    _, record, wall = play(job, world, episode)
+    line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
+    if job.log_dir:
+        write_log(job.log_dir, episode_key(episode), record)
+    return line

@@ -1,0 +1,253 @@
+"""Per-episode result lines: their schema, the configuration hash, the line's JSON text.
+
+One evaluation run writes one file of JSON lines, one object per episode (see
+:data:`FIELDS`; the files themselves are :mod:`t2nav.evaluation.runs.files`). Choices made
+here, each for a reason:
+
+- **Determinism.** Every field but :data:`NONDETERMINISTIC_FIELDS` (wall time and the
+  package versions, which describe the machine rather than the result) must be identical
+  for the same seed and configuration whatever the number of workers;
+  :func:`deterministic_view` is what tests and CI compare.
+- **Configuration hash.** SHA-256 of the canonical JSON (sorted keys) of the *full*
+  ``AgentConfig`` and ``WorldConfig`` dataclasses, first 16 hex digits (a config with a
+  ``canonical_view()`` method is hashed by that view). The run folder holds the same values
+  as YAML (:mod:`t2nav.evaluation.runs.resolved`). A resumed run refuses a
+  file written with another hash instead of mixing two configurations in one table.
+- **Data hash.** Each line carries a hash of the episode, its goal and (embedded houses) the
+  house spec it ran on, so results computed on since-regenerated data are refused on resume
+  and caught by the shipped-results test instead of being mixed into a table.
+- **Provenance.** Each line records the kit's git commit and whether its tree was clean
+  when the run started (:mod:`t2nav.evaluation.runs.provenance`), so that a shipped result can be
+  traced to committed code; these fields, like timing, are excluded from rerun comparisons.
+- **Schema 2** adds ``perception``, ``stop_kind``, ``lookalike``, the loop ground truth
+  (:mod:`t2nav.evaluation.metrics.loops`), ``git_commit`` and ``tree_clean``; files of another
+  schema are refused when read (:func:`t2nav.evaluation.runs.files.read_results`).
+- **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
+  (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
+
+Introduced in notebook 06.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+import json
+import platform
+from pathlib import Path
+from typing import Any
+
+from t2nav.perception.backends import resolve_backend
+
+#: Version of the line schema; bump when fields change meaning.
+SCHEMA_VERSION = 2
+
+#: Fields of a result line, in the order they are written.
+FIELDS = (
+    "schema",
+    "episode_id",
+    "scene_id",
+    "object_category",
+    "split",
+    "config",
+    "perception",
+    "config_hash",
+    "seed",
+    "success_1m",
+    "spl_1m",
+    "success_0p1m",
+    "spl_0p1m",
+    "distance_to_goal_m",
+    "path_length_m",
+    "d0_m",
+    "steps",
+    "stop_called",
+    "stop_kind",
+    "loop_detections",
+    "loop_detections_true",
+    "loop_true_events",
+    "loop_events_detected",
+    "distractors",
+    "lookalike",
+    "data_hash",
+    "git_commit",
+    "tree_clean",
+    "wall_time_s",
+    "versions",
+)
+
+#: Fields that legitimately differ between identical runs (timing, machine description).
+NONDETERMINISTIC_FIELDS = ("wall_time_s", "versions")
+
+#: Fields describing which code ran (commit, clean tree): a rerun of the same result at a
+#: later commit differs in them only.
+PROVENANCE_FIELDS = ("git_commit", "tree_clean")
+
+#: Packages whose versions each line records (those installed).
+VERSIONED_PACKAGES = (
+    "t2nav",
+    "numpy",
+    "scipy",
+    "gudhi",
+    "pot",
+    "networkx",
+    "scikit-image",
+    "torch",
+    "onnxruntime",
+    "miniworld",
+    "habitat-sim",
+)
+
+
+def _canonical(obj: Any) -> Any:
+    """Turn dataclasses, tuples and numpy scalars into plain JSON types.
+
+    A dataclass is ``{"__class__": its class name, field: value, ...}``; one with a
+    ``canonical_view()`` method contributes that method's dict instead of its fields (a config
+    whose fields were regrouped keeps the hash of its earlier, flat form that way).
+    """
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        out = {"__class__": type(obj).__name__}
+        view = getattr(obj, "canonical_view", None)
+        if callable(view):
+            out.update(_canonical(dict(view())))
+            return out
+        for f in dataclasses.fields(obj):
+            out[f.name] = _canonical(getattr(obj, f.name))
+        return out
+    if isinstance(obj, dict):
+        return {str(k): _canonical(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_canonical(v) for v in obj]
+    if hasattr(obj, "item") and callable(obj.item):  # numpy scalar
+        return obj.item()
+    return obj
+
+
+def config_hash(*configs: Any) -> str:
+    """Stable hash of one or more configuration dataclasses.
+
+    Parameters
+    ----------
+    *configs : dataclass instances
+        Usually ``(agent_config, world_config)``; nested dataclasses are included in full.
+
+    Returns
+    -------
+    str
+        16 hex digits of the SHA-256 of the canonical JSON (sorted keys).
+
+    Introduced in notebook 06.
+    """
+    text = json.dumps([_canonical(c) for c in configs], sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+@functools.lru_cache(maxsize=1)
+def source_hash() -> str:
+    """16 hex digits of the SHA-256 of every ``t2nav/**/*.py`` file (path and bytes).
+
+    Identifies the code a result was computed with, beyond the package version.
+
+    Introduced in notebook 06.
+    """
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(path.relative_to(root).as_posix().encode("utf-8") + b"\0")
+        h.update(path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of the installed packages in :data:`VERSIONED_PACKAGES`, Python's, and
+    ``t2nav_source`` (:func:`source_hash`).
+
+    Introduced in notebook 06.
+    """
+    from importlib import metadata
+
+    out = {"python": platform.python_version(), "t2nav_source": source_hash()}
+    for name in VERSIONED_PACKAGES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            continue
+    return out
+
+
+def inference_backends(agent_config) -> dict[str, str]:
+    """The inference backend each learned network of ``agent_config`` runs on.
+
+    ``{"detector_backend": ..., "encoder_backend": ...}`` with ``"auto"`` resolved
+    (:func:`t2nav.perception.backends.resolve_backend`); recorded in ``versions`` because,
+    like the library versions, the backend is not part of ``config_hash``.
+
+    Introduced in notebook 06.
+    """
+    return {
+        "detector_backend": resolve_backend(agent_config.detector.backend),
+        "encoder_backend": resolve_backend(agent_config.encoder.backend),
+    }
+
+
+def make_line(**fields: Any) -> dict[str, Any]:
+    """Build a result line with exactly :data:`FIELDS`, in order.
+
+    Raises
+    ------
+    ValueError
+        If a field is missing or unknown (the message names it).
+
+    Introduced in notebook 06.
+    """
+    fields.setdefault("schema", SCHEMA_VERSION)
+    missing = [f for f in FIELDS if f not in fields]
+    extra = [f for f in fields if f not in FIELDS]
+    if missing or extra:
+        raise ValueError(f"result line fields: missing {missing}, unknown {extra}")
+    return {f: _canonical(fields[f]) for f in FIELDS}
+
+
+def dumps_line(line: dict[str, Any]) -> str:
+    """One result line as compact JSON text without the newline (keys in :data:`FIELDS` order).
+
+    Introduced in notebook 06.
+    """
+    return json.dumps(line, separators=(",", ":"), allow_nan=False)
+
+
+def line_key(line: dict[str, Any]) -> str:
+    """Unique key of a result line: ``"<scene basename>/<episode id>"``.
+
+    Episode ids repeat across scenes in habitat's HM3D splits, so the scene is part of it.
+
+    Introduced in notebook 06.
+    """
+    return f"{line['scene_id']}/{line['episode_id']}"
+
+
+def deterministic_view(line: dict[str, Any], provenance: bool = True) -> dict[str, Any]:
+    """The line without :data:`NONDETERMINISTIC_FIELDS`: what must match across runs.
+
+    ``provenance=False`` also drops :data:`PROVENANCE_FIELDS` (a rerun at another commit).
+
+    Introduced in notebook 06.
+    """
+    drop = NONDETERMINISTIC_FIELDS + (() if provenance else PROVENANCE_FIELDS)
+    return {k: v for k, v in line.items() if k not in drop}
+
+
+def check_schema(line: dict[str, Any], source: str) -> None:
+    """Raise ValueError naming ``source``, the field and its value unless ``line`` is of
+    :data:`SCHEMA_VERSION`.
+
+    Introduced in notebook 06.
+    """
+    schema = line.get("schema") if isinstance(line, dict) else None
+    if schema != SCHEMA_VERSION:
+        raise ValueError(
+            f"{source}: field 'schema' is {schema!r}; this kit reads result lines of schema "
+            f"{SCHEMA_VERSION} (rerun `t2nav evaluate` / `t2nav reproduce` to regenerate them)"
+        )
