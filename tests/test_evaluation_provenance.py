@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import subprocess
-import sys
 import tempfile
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from fakes import fake_episodes, fake_job
 
 from t2nav.evaluation.cli import provenance as cli_provenance
 from t2nav.evaluation.cli import reproduce as cli_reproduce
@@ -20,9 +20,6 @@ from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor, run_provenance
 from t2nav.evaluation.runs.provenance import strata, stratified_sample
 from t2nav.evaluation.runs.runner import evaluate
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_evaluation_fakes import fake_episodes, fake_job  # noqa: E402
 
 CONFIGS = ("baseline", "term", "tslc", "full")
 N = 10
