@@ -42,7 +42,7 @@ class NotebookContext:
 
 
 #: Width, in CSS pixels, of a code cell's output area in JupyterLab 4.7 at its default
-#: layout in a 1280 px browser window (848 px measured by tests/test_browser.py). Wider
+#: layout in a 1280 px browser window (848 px measured by tests/test_course_browser.py). Wider
 #: figures are scaled down to fit.
 NOTEBOOK_WIDTH_PX = 850
 

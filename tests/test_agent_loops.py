@@ -18,7 +18,7 @@ from t2nav.worlds.toy import two_room_world
 
 def room_with_two_openings():
     """A known 4 m x 4 m room at the origin with 1 m openings east and west (as in
-    test_agent_frontiers)."""
+    test_mapping_frontiers)."""
     occ = OccupancyMap(cell_m=0.05, size_m=10.0)
     r0, c0 = occ.to_cell((-2.0, -2.0))
     r1, c1 = occ.to_cell((2.0, 2.0))

@@ -135,7 +135,6 @@ def test_fmt_skip_marker_count_counts_every_marker(tmp_path):
     assert fmt_skip_markers(pkg) == ["pkg/a.py:1", "pkg/sub/b.py:1", "pkg/sub/b.py:2"]
 
 
-@pytest.mark.xfail(strict=False, reason="issue 21: being removed by the restructure")
 def test_few_fmt_skip_markers():
     hits = fmt_skip_markers()
     assert len(hits) <= FMT_SKIP_MAX, (

@@ -15,7 +15,7 @@ Choices
 - Masks smaller than ``min_pixels`` (default 0.15% of the frame) are dropped: a learned
   detector would not report them either, and their depth is unreliable.
 - Ordering by first pixel makes the output invariant to any relabelling of world ids, which
-  is what ``tests/test_agent_perception.py`` checks.
+  is what ``tests/test_perception_detectors.py`` checks.
 - Detectors are looked up by ``DetectorConfig.name`` in the registry
   (:mod:`t2nav.perception.components`): the learned detector
   (:func:`t2nav.perception.learned.detector.learned_detector`, torch, imported on first use)

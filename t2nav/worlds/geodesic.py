@@ -16,7 +16,7 @@ Choices
   ``MCP_Geometric`` is limited to unit offsets (8-connected), whose open-space paths are up to
   8.2% too long (at 22.5 deg).
 - Neighbourhood: 16 (the 8 king moves plus the 8 knight moves). The worst open-space error is
-  then 2.7% (near 14.0 and 36.9 deg, see ``tests/test_geodesic.py``); habitat-sim's navmesh
+  then 2.7% (near 14.0 and 36.9 deg, see ``tests/test_worlds_geodesic.py``); habitat-sim's navmesh
   gives exact any-angle paths, so the small bias keeps SPL's start distance comparable.
 - No corner cutting: a diagonal move needs both orthogonal neighbours free, a knight move the
   two cells it passes over, so a path never crosses a blocked cell, even at a corner.
