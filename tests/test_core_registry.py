@@ -43,3 +43,9 @@ def test_unknown_names_and_kinds_list_what_exists(clean_kind):
         registry.lookup(clean_kind, "b")
     with pytest.raises(ValueError, match="registry kind 'nope' is unknown"):
         registry.register("nope", "a", "json:dumps", owner=__name__)
+
+
+def test_a_target_whose_dependency_is_missing_names_it(clean_kind):
+    registry.register(clean_kind, "ghost", "t2nav_no_such_module:build", owner=__name__)
+    with pytest.raises(ValueError, match="encoder 'ghost'.*cannot be loaded here.*t2nav_no_such"):
+        registry.lookup(clean_kind, "ghost")

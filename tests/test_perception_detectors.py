@@ -69,6 +69,7 @@ def test_min_pixels_and_errors():
 
 
 def test_learned_detector_without_weights_names_the_file(tmp_path):
+    pytest.importorskip("torch")
     with pytest.raises(ValueError, match=r"nowhere\.pt.*not found.*perception train"):
         make_detector(DetectorConfig("learned", weights=str(tmp_path / "nowhere.pt")))
 

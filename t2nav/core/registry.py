@@ -115,7 +115,8 @@ def lookup(kind: str, name: str) -> Callable[..., Any]:
     Raises
     ------
     ValueError
-        When ``name`` is not registered; the message lists the registered names.
+        When ``name`` is not registered (the message lists the registered names), or its
+        module cannot be imported here (a missing optional dependency, named).
 
     Kit plumbing, taught in no notebook (see ``DEVELOPING.md``).
     """
@@ -123,4 +124,11 @@ def lookup(kind: str, name: str) -> Callable[..., Any]:
     if entry is None:
         raise ValueError(f"{kind} {name!r} is not registered: expected one of {names(kind)}")
     mod, _, attr = entry.target.partition(":")
-    return getattr(importlib.import_module(mod), attr)
+    try:
+        module = importlib.import_module(mod)
+    except ImportError as exc:
+        raise ValueError(
+            f"{kind} {name!r} ({entry.target}) cannot be loaded here: {exc}; "
+            "'t2nav doctor' says how to install what it needs"
+        ) from exc
+    return getattr(module, attr)
