@@ -6,7 +6,7 @@ and perception, and prints per perception: seconds per episode, steps per second
 to the oracle run measured in the same process, and the extrapolated wall time of the full
 run (``len(split) x 4 configurations / --workers``; 2 workers on 2 cores scale by about 1.8,
 not 2, so the extrapolation divides by ``--speedup``). Learned perception is measured only
-when this build can run it (``AgentConfig.perception``, a world without id pass, the weights).
+when this build can run it (``AgentConfig.detector.name``, a world without id pass, the weights).
 
 Usage: ``.venv/bin/python bench/reproduce_bench.py [--episodes 4] [--perception both]``.
 The machine has 2 cores shared with other jobs: say so when quoting the numbers.

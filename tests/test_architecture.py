@@ -357,7 +357,7 @@ def contracts() -> Contracts:
 def test_contract_predicate_matches_import_linter_semantics(contracts):
     assert contracts.violations("t2nav.agent.agent", "t2nav.perception.detectors") == []
     assert contracts.violations("t2nav.perception.detectors", "t2nav.perception.learned") == []
-    assert contracts.violations("t2nav.calibrate", "t2nav.cli") == []  # in no layer
+    assert contracts.violations("t2nav.nolayer", "t2nav.cli") == []  # in no layer
     assert contracts.violations("t2nav.perception.detectors", "t2nav.agent.config")
     assert contracts.violations("t2nav.graphs.matching", "t2nav.mapping.occupancy")  # "|"
     assert contracts.violations("t2nav.memory.temporal", "t2nav.data")  # forbidden contract

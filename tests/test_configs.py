@@ -172,7 +172,7 @@ def test_registry_lists_the_components():
 
 # ---------------------------------------------------------------------------- shipped hashes
 def _old_hash(*canonical) -> str:
-    """``t2nav.evaluation.results.config_hash`` of the shipped runs, on canonical dicts."""
+    """``t2nav.evaluation.results.config_hash (at 91b2aaf; now t2nav.evaluation.runs.lines)`` of the shipped runs, on canonical dicts."""
     text = json.dumps(list(canonical), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 

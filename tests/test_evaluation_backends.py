@@ -21,9 +21,13 @@ def test_the_backend_does_not_enter_config_hash_but_other_fields_do():
 
 
 def test_lines_record_the_resolved_backends():
-    cfg = AgentConfig().with_values({"detector.backend": "torch"})
+    cfg = AgentConfig().with_values({"detector.name": "learned", "detector.backend": "torch"})
     got = inference_backends(cfg)
     assert got == {"detector_backend": "torch", "encoder_backend": resolve_backend("auto")}
+    oracle = inference_backends(AgentConfig().with_values({"encoder.name": "histogram"}))
+    assert oracle == {"detector_backend": "none", "encoder_backend": "none"}
+    clip = AgentConfig().with_values({"encoder.name": "openclip:ViT-B-32:x.pt"})
+    assert inference_backends(clip)["encoder_backend"] == "torch"  # always torch
 
 
 def test_reruns_use_the_recorded_backend_and_torch_for_older_lines():
@@ -34,6 +38,8 @@ def test_reruns_use_the_recorded_backend_and_torch_for_older_lines():
         "detector.backend": "onnxruntime",
         "encoder.backend": "onnxruntime",
     }
+    none = [{"versions": {"detector_backend": "none", "encoder_backend": "onnxruntime"}}]
+    assert recorded_backends(none) == {"encoder.backend": "onnxruntime"}
     with pytest.raises(ValueError, match="several detector backends"):
         recorded_backends(old + new)
 

@@ -84,7 +84,7 @@ class AgentConfig:
     split). Nothing is ever set on ``val``.
 
     ``navigator.verify_score`` and the TSLC guards (``tslc.min_features``,
-    ``tslc.exclude_recent_signatures``) are set on train by :mod:`t2nav.calibrate`, one run
+    ``tslc.exclude_recent_signatures``) are set on train by :mod:`t2nav.evaluation.cli.calibrate`, one run
     per perception (:data:`CALIBRATION_RUNS` names the runs and their numbers);
     ``navigator.verify_score = None`` takes the value calibrated for ``detector.name``
     (:meth:`verify_threshold`). ``tslc`` uses the eps-net reduction of the cumulative
@@ -122,7 +122,10 @@ class AgentConfig:
 
     def verify_threshold(self) -> float:
         """``navigator.verify_score``, or the train-calibrated value of the perception when it
-        is None (:data:`VERIFY_SCORES`)."""
+        is None (:data:`VERIFY_SCORES`).
+
+        Introduced in notebook 05.
+        """
         if self.navigator.verify_score is not None:
             return self.navigator.verify_score
         if self.detector.name not in VERIFY_SCORES:
@@ -134,7 +137,10 @@ class AgentConfig:
         return VERIFY_SCORES[self.detector.name]
 
     def navigator_config(self) -> NavigatorConfig:
-        """:attr:`navigator` with ``verify_score`` resolved (:meth:`verify_threshold`)."""
+        """:attr:`navigator` with ``verify_score`` resolved (:meth:`verify_threshold`).
+
+        Introduced in notebook 05.
+        """
         return replace(self.navigator, verify_score=self.verify_threshold())
 
     def with_values(self, values: Mapping[str, Any]) -> AgentConfig:
@@ -148,12 +154,17 @@ class AgentConfig:
         ------
         ValueError
             An unknown key or a value its field cannot take (the message names both).
+
+        Introduced in notebook 05.
         """
         return apply_overrides(self, values)
 
     def canonical_view(self) -> dict[str, Any]:
         """The flat canonical dict ``config_hash`` hashes: the shipped configurations hash as
-        they did before the configs were nested (:func:`t2nav.agent.canonical.canonical_view`)."""
+        they did before the configs were nested (:func:`t2nav.agent.canonical.canonical_view`).
+
+        Introduced in notebook 06.
+        """
         return canonical_view(self)
 
     @classmethod

@@ -135,7 +135,7 @@ class AgentLog:
     rejected : list of int, candidate nodes rejected by verification or budget
     n_encoded : int, crops the encoder embedded
     scene_graph : dict or None, final scene-graph snapshot (``SceneGraph.snapshot()``)
-    perception : str, ``"oracle"`` or ``"learned"`` (``AgentConfig.perception``)
+    perception : str, ``"oracle"`` or ``"learned"`` (``AgentConfig.detector.name``)
     stop_kind : str, one of :data:`STOP_KINDS`
 
     Introduced in notebook 05.

@@ -23,9 +23,9 @@ from typing import Any, Callable
 
 #: The kinds of component, and what a factory of each kind takes.
 KINDS = {
-    "detector": "DetectorConfig -> Detector",
-    "encoder": "EncoderConfig -> CropEncoder",
-    "world": "(WorldConfig, **kwargs) -> World",
+    "detector": "(DetectorConfig) -> Detector",
+    "encoder": "(EncoderConfig) -> Encoder",
+    "world": "a World class (its arguments per backend: runs/worlds.py WORLD_FACTORIES)",
     "loop_response": "(NavigatorConfig) -> LoopResponse",
 }
 

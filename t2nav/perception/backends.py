@@ -116,6 +116,18 @@ def resolve_backend(name: str) -> str:
     )
 
 
+def backend_of(name: str, backend: str, network_names) -> str:
+    """The backend a component ``name`` runs on: ``"none"`` when it has no network (not in
+    ``network_names``, a mapping of name -> whether the backend choice applies), ``"torch"``
+    when its network always runs on torch, else :func:`resolve_backend` of ``backend``.
+
+    Introduced in notebook 04.
+    """
+    if name not in network_names:
+        return "none"
+    return resolve_backend(backend) if network_names[name] else "torch"
+
+
 def cache_dir() -> Path:
     """The graph cache folder: ``$T2NAV_ONNX_CACHE``, else ``$XDG_CACHE_HOME/t2nav/onnx``
     (default ``~/.cache/t2nav/onnx``). Not created here.
@@ -192,10 +204,14 @@ def cached_graph(key: dict, export: Callable[[Path], None]) -> Path:
 
 def _write_atomic(path: Path, text: str) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".tmp", dir=path.parent)
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
 
 
 def cached_graphs() -> list[Path]:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from t2nav.core.registry import register
 
-__all__ = ["PERCEPTIONS"]
+__all__ = ["ID_READERS", "NETWORK_DETECTORS", "NETWORK_ENCODERS", "PERCEPTIONS"]
 
 _DETECTORS = {
     # masks + labels from the world's id image (an upper bound)
@@ -31,6 +31,15 @@ for _name, _target in _DETECTORS.items():
     register("detector", _name, _target, owner=__name__)
 for _name, _target in _ENCODERS.items():
     register("encoder", _name, _target, owner=__name__)
+
+#: Components with a network, and whether its ``backend`` choice applies (OpenCLIP always
+#: runs on torch); the others (oracle, histogram) run no network. Recorded per result line.
+NETWORK_DETECTORS = {"learned": True}
+NETWORK_ENCODERS = {"efficientnet-lite0": True, "openclip": False}
+
+#: Detectors that read the world's id pass (``reads_ids = True``): the world renders it only
+#: for these. A new detector that reads ids adds its name here.
+ID_READERS = ("oracle",)
 
 #: Kinds of perception the agent runs: the registered detectors (``DetectorConfig.name``).
 PERCEPTIONS = tuple(_DETECTORS)

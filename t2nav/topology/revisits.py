@@ -2,7 +2,7 @@
 
 The loop detector never sees these: they are computed after an episode from the world's
 positions (``EpisodeRecord.positions``) and used only to score detections (calibration on
-train, ``module_effects`` through :mod:`t2nav.evaluation.loops`, which uses these
+train, ``module_effects`` through :mod:`t2nav.evaluation.metrics.loops`, which uses these
 definitions and constants, so calibration and evaluation score detections alike).
 
 Definition (documented choice)

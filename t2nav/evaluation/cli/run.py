@@ -75,7 +75,7 @@ def run_one_episode(
     ep = eps[0]
     wc = WorldConfig() if max_steps is None else replace(WorldConfig(), max_steps=int(max_steps))
     overrides = {} if encoder is None else {"encoder.name": encoder}
-    agent = T2NavAgent(AgentConfig.ablation(config, **overrides), wc)
+    agent = T2NavAgent(AgentConfig.ablation(config).with_values(overrides), wc)
     world = MiniHouseWorld(wc)
     try:
         record = run_episode(world, ep, agent, seed=seed)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 #: The kit's package folder (``t2nav/``), whose repository the run records.
-PACKAGE_DIR = Path(__file__).resolve().parent.parent
+PACKAGE_DIR = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True)

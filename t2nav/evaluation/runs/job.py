@@ -4,7 +4,7 @@
 :func:`build_job` makes one from the command line's choices (dataset, split, world, profile,
 perception, ``--set`` overrides).
 
-**Perception** (``oracle`` or ``learned``, :data:`t2nav.agent.config.PERCEPTIONS`) lives in
+**Perception** (``oracle`` or ``learned``, :data:`t2nav.perception.components.PERCEPTIONS`) lives in
 the agent configuration only (:data:`PERCEPTION_KEY`): the job reads it from there
 (:attr:`EvalJob.perception`) and derives the world's id pass from it
 (:attr:`EvalJob.render_ids`, passed to the world factory), so there is nothing to cross-check.
@@ -30,6 +30,7 @@ from t2nav.evaluation.runs.datasets import (
 from t2nav.evaluation.runs.episode import run_one
 from t2nav.evaluation.runs.lines import config_hash
 from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent, world_factory
+from t2nav.perception.components import ID_READERS
 from t2nav.worlds.config import WorldConfig
 
 #: Dotted key of the perception choice in the agent configuration (``--set`` syntax).
@@ -99,8 +100,9 @@ class EvalJob:
 
     @property
     def render_ids(self) -> bool:
-        """Whether the world renders its id pass: only for the oracle."""
-        return self.perception == "oracle"
+        """Whether the world renders its id pass: only for a detector that reads it
+        (:data:`t2nav.perception.components.ID_READERS`)."""
+        return self.perception in ID_READERS
 
     @property
     def config_hash(self) -> str:

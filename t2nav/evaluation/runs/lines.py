@@ -38,7 +38,8 @@ import platform
 from pathlib import Path
 from typing import Any
 
-from t2nav.perception.backends import resolve_backend
+from t2nav.perception.backends import backend_of
+from t2nav.perception.components import NETWORK_DETECTORS, NETWORK_ENCODERS
 
 #: Version of the line schema; bump when fields change meaning.
 SCHEMA_VERSION = 2
@@ -152,7 +153,7 @@ def source_hash() -> str:
 
     Introduced in notebook 06.
     """
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]  # t2nav/
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         h.update(path.relative_to(root).as_posix().encode("utf-8") + b"\0")
@@ -181,14 +182,17 @@ def inference_backends(agent_config) -> dict[str, str]:
     """The inference backend each learned network of ``agent_config`` runs on.
 
     ``{"detector_backend": ..., "encoder_backend": ...}`` with ``"auto"`` resolved
-    (:func:`t2nav.perception.backends.resolve_backend`); recorded in ``versions`` because,
-    like the library versions, the backend is not part of ``config_hash``.
+    (:func:`t2nav.perception.backends.backend_of`: ``"none"`` for a component without a
+    network, such as the oracle, ``"torch"`` for OpenCLIP, which always runs on torch);
+    recorded in ``versions`` because, like the library versions, the backend is not part of
+    ``config_hash``.
 
     Introduced in notebook 06.
     """
+    detector, encoder = agent_config.detector, agent_config.encoder
     return {
-        "detector_backend": resolve_backend(agent_config.detector.backend),
-        "encoder_backend": resolve_backend(agent_config.encoder.backend),
+        "detector_backend": backend_of(detector.name, detector.backend, NETWORK_DETECTORS),
+        "encoder_backend": backend_of(encoder.kind, encoder.backend, NETWORK_ENCODERS),
     }
 
 

@@ -34,6 +34,7 @@ from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancest
 from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.lines import deterministic_view, line_key
 from t2nav.evaluation.runs.runner import evaluate
+from t2nav.perception.backends import BACKENDS
 
 #: A rerunner: ``(perception, config, lines, workers) -> rerun lines`` of those episodes.
 Rerunner = Callable[[str, str, list, int], list]
@@ -166,7 +167,9 @@ def recorded_backends(lines: list) -> dict[str, str]:
         seen = {str((ln.get("versions") or {}).get(f"{part}_backend", "torch")) for ln in lines}
         if len(seen) != 1:
             raise ValueError(f"the lines ran with several {part} backends: {sorted(seen)}")
-        out[f"{part}.backend"] = seen.pop()
+        backend = seen.pop()
+        if backend in BACKENDS:  # "none": the component runs no network
+            out[f"{part}.backend"] = backend
     return out
 
 

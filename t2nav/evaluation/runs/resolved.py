@@ -78,7 +78,9 @@ def read_resolved(path: str | os.PathLike) -> dict[str, Any]:
     try:
         import yaml
     except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ValueError(f"{path}: reading it needs PyYAML (pip install pyyaml)") from exc
+        raise ValueError(
+            f"{path}: reading it needs PyYAML (pip install pyyaml, or the dev extra)"
+        ) from exc
     doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
     if not isinstance(doc, dict) or not {"agent", "world"} <= set(doc):
         raise ValueError(f"{path}: expected a mapping with 'agent' and 'world'")
