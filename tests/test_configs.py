@@ -172,7 +172,9 @@ def test_registry_lists_the_components():
 
 # ---------------------------------------------------------------------------- shipped hashes
 def _old_hash(*canonical) -> str:
-    """``t2nav.evaluation.results.config_hash (at 91b2aaf; now t2nav.evaluation.runs.lines)`` of the shipped runs, on canonical dicts."""
+    """The shipped runs' ``config_hash`` on canonical dicts, computed as
+    ``t2nav.evaluation.results.config_hash`` did at 91b2aaf (now ``t2nav.evaluation.runs.lines``).
+    """
     text = json.dumps(list(canonical), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 

@@ -84,8 +84,9 @@ class AgentConfig:
     split). Nothing is ever set on ``val``.
 
     ``navigator.verify_score`` and the TSLC guards (``tslc.min_features``,
-    ``tslc.exclude_recent_signatures``) are set on train by :mod:`t2nav.evaluation.cli.calibrate`, one run
-    per perception (:data:`CALIBRATION_RUNS` names the runs and their numbers);
+    ``tslc.exclude_recent_signatures``) are set on train by
+    :mod:`t2nav.evaluation.cli.calibrate`, one run per perception (:data:`CALIBRATION_RUNS`
+    names the runs and their numbers);
     ``navigator.verify_score = None`` takes the value calibrated for ``detector.name``
     (:meth:`verify_threshold`). ``tslc`` uses the eps-net reduction of the cumulative
     trajectory (about 96% of exact decisions, a few ms per signature instead of up to 200 ms
