@@ -30,12 +30,11 @@ from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import check_tables
 from t2nav.evaluation.runs.files import read_results
 from t2nav.evaluation.runs.folders import load_perceptions
-from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.provenance import (
     Rerunner,
     check_commits,
     check_reruns,
-    recorded_backends,
+    job_of_lines,
 )
 from t2nav.evaluation.runs.resolved import write_resolved
 
@@ -111,14 +110,7 @@ def write_configs(run_dir: str | Path) -> tuple[list[Path], list[str]]:
             if label != "embedded" or not split:
                 problems.append(f"{path}: split {lines[0]['split']!r} is not the embedded dataset")
                 continue
-            job = build_job(
-                cfg,
-                "embedded",
-                split,
-                int(lines[0]["seed"]),
-                perception=perception,
-                agent_overrides=recorded_backends(lines),
-            )
+            job = job_of_lines(lines, cfg, perception, split)
             if job.config_hash != lines[0]["config_hash"]:
                 problems.append(
                     f"{path}: field 'config_hash' is {lines[0]['config_hash']!r}, this kit's "

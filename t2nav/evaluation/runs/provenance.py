@@ -173,6 +173,31 @@ def recorded_backends(lines: list) -> dict[str, str]:
     return out
 
 
+def job_of_lines(
+    lines: list,
+    config: str,
+    perception: str,
+    split: str,
+    episodes_root: str | None = None,
+    scenes_dir: str | None = None,
+):
+    """The embedded-dataset job that made ``lines``: their configuration, split, seed,
+    perception and recorded inference backends (:func:`recorded_backends`).
+
+    Introduced in notebook 06.
+    """
+    return build_job(
+        config,
+        "embedded",
+        split,
+        int(lines[0]["seed"]),
+        episodes_root=episodes_root,
+        scenes_dir=scenes_dir,
+        perception=perception,
+        agent_overrides=recorded_backends(lines),
+    )
+
+
 def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None = None) -> Rerunner:
     """The default rerunner: the lines' episodes of the shipped embedded split, rerun now.
 
@@ -193,16 +218,7 @@ def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None =
         missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
         if missing:
             raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
-        job = build_job(
-            config,
-            "embedded",
-            split,
-            int(lines[0]["seed"]),
-            episodes_root=episodes_root,
-            scenes_dir=scenes_dir,
-            perception=perception,
-            agent_overrides=recorded_backends(lines),
-        )
+        job = job_of_lines(lines, config, perception, split, episodes_root, scenes_dir)
         with tempfile.TemporaryDirectory() as tmp:
             return evaluate(
                 job,
