@@ -170,7 +170,7 @@ def check_inference_backend() -> Check:
     if backend == "onnxruntime":
         where = f"onnxruntime {onnxruntime_version()}; graph cache {cache}"
     else:
-        where = "onnxruntime missing: the networks run on torch"
+        where = "onnxruntime or onnx missing: the networks run on torch"
     return Check("inference backend (auto)", True, f"{backend} ({where})", "", False)
 
 

@@ -37,6 +37,13 @@ def test_resolve_backend_names_and_errors(monkeypatch):
     monkeypatch.setattr(backends, "onnxruntime_version", lambda: "1.32.0")
     assert resolve_backend("auto") == "onnxruntime"
     assert resolve_backend("onnxruntime") == "onnxruntime"
+    real = backends.importlib.util.find_spec
+    monkeypatch.setattr(
+        backends.importlib.util, "find_spec", lambda n: None if n == "onnx" else real(n)
+    )
+    assert resolve_backend("auto") == "torch"  # onnxruntime without the exporter's onnx
+    with pytest.raises(ValueError, match="onnx \\(the graph export\\)"):
+        resolve_backend("onnxruntime")
 
 
 def test_cache_dir_from_the_environment(monkeypatch, tmp_path):
@@ -81,7 +88,7 @@ def test_doctor_reports_the_backend_and_the_cache(monkeypatch, tmp_path):
     monkeypatch.setenv("T2NAV_ONNX_CACHE", str(tmp_path))
     monkeypatch.setattr(backends, "onnxruntime_version", lambda: "")
     check = doctor.check_inference_backend()
-    assert check.ok and check.version.startswith("torch") and "onnxruntime missing" in check.version
+    assert check.ok and check.version.startswith("torch") and "onnx missing" in check.version
     monkeypatch.setattr(backends, "onnxruntime_version", lambda: "1.32.0")
     assert doctor.check_inference_backend().version.startswith("onnxruntime (")
     assert "empty" in doctor.check_inference_backend().version
@@ -121,6 +128,10 @@ def frames():
     """(n, 120, 160, 3) uint8 renders of ci houses from the agent's camera."""
     if importlib.util.find_spec("miniworld") is None:
         pytest.skip("MiniWorld is not installed")
+    if importlib.util.find_spec("torchvision") is not None:
+        # torchvision loads torch._dynamo and triton's LLVM; loaded after this process's GL
+        # context (Mesa's llvmpipe, another LLVM) it crashes the process, so load it first
+        import torchvision  # noqa: F401
     from t2nav.worlds.config import WorldConfig
     from t2nav.worlds.episodes import load_split
     from t2nav.worlds.minihouse import MiniHouseWorld

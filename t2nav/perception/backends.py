@@ -93,12 +93,14 @@ def onnxruntime_version() -> str:
 def resolve_backend(name: str) -> str:
     """The backend that runs for ``name``: ``"torch"`` or ``"onnxruntime"``.
 
-    ``"auto"`` is ``"onnxruntime"`` when it imports, else ``"torch"``.
+    ``"auto"`` is ``"onnxruntime"`` when it imports and ``onnx`` (which the kit's export
+    writes with) is installed, else ``"torch"``.
 
     Raises
     ------
     ValueError
-        For a name not in :data:`BACKENDS`, or ``"onnxruntime"`` when it does not import.
+        For a name not in :data:`BACKENDS`, or ``"onnxruntime"`` when it or ``onnx`` is
+        missing.
 
     Introduced in notebook 04.
     """
@@ -106,13 +108,14 @@ def resolve_backend(name: str) -> str:
         raise ValueError(f"inference backend {name!r} is unknown; expected one of {BACKENDS}")
     if name == "torch":
         return "torch"
-    if onnxruntime_version():
+    if onnxruntime_version() and importlib.util.find_spec("onnx") is not None:
         return "onnxruntime"
     if name == "auto":
         return "torch"
     raise ValueError(
-        "inference backend 'onnxruntime' was asked for but onnxruntime does not import here; "
-        "pip install onnxruntime, or use backend 'torch' or 'auto'"
+        "inference backend 'onnxruntime' was asked for but onnxruntime or onnx (the graph "
+        "export) does not import here; pip install onnxruntime onnx, or use backend 'torch' "
+        "or 'auto'"
     )
 
 
