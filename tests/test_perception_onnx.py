@@ -35,12 +35,10 @@ def test_resolve_backend_names_and_errors(monkeypatch):
     with pytest.raises(ValueError, match="onnxruntime"):
         resolve_backend("onnxruntime")
     monkeypatch.setattr(backends, "onnxruntime_version", lambda: "1.32.0")
+    monkeypatch.setattr(backends, "exporter_available", lambda: True)
     assert resolve_backend("auto") == "onnxruntime"
     assert resolve_backend("onnxruntime") == "onnxruntime"
-    real = backends.importlib.util.find_spec
-    monkeypatch.setattr(
-        backends.importlib.util, "find_spec", lambda n: None if n == "onnx" else real(n)
-    )
+    monkeypatch.setattr(backends, "exporter_available", lambda: False)
     assert resolve_backend("auto") == "torch"  # onnxruntime without the exporter's onnx
     with pytest.raises(ValueError, match="onnx \\(the graph export\\)"):
         resolve_backend("onnxruntime")
@@ -90,6 +88,7 @@ def test_doctor_reports_the_backend_and_the_cache(monkeypatch, tmp_path):
     check = doctor.check_inference_backend()
     assert check.ok and check.version.startswith("torch") and "onnx missing" in check.version
     monkeypatch.setattr(backends, "onnxruntime_version", lambda: "1.32.0")
+    monkeypatch.setattr(backends, "exporter_available", lambda: True)
     assert doctor.check_inference_backend().version.startswith("onnxruntime (")
     assert "empty" in doctor.check_inference_backend().version
     (tmp_path / "detector-0123.onnx").write_bytes(b"")

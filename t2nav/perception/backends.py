@@ -90,6 +90,14 @@ def onnxruntime_version() -> str:
         return ""
 
 
+def exporter_available() -> bool:
+    """Whether ``onnx`` is installed: torch's exporter writes the kit's graphs with it.
+
+    Introduced in notebook 04.
+    """
+    return importlib.util.find_spec("onnx") is not None
+
+
 def resolve_backend(name: str) -> str:
     """The backend that runs for ``name``: ``"torch"`` or ``"onnxruntime"``.
 
@@ -108,7 +116,7 @@ def resolve_backend(name: str) -> str:
         raise ValueError(f"inference backend {name!r} is unknown; expected one of {BACKENDS}")
     if name == "torch":
         return "torch"
-    if onnxruntime_version() and importlib.util.find_spec("onnx") is not None:
+    if onnxruntime_version() and exporter_available():
         return "onnxruntime"
     if name == "auto":
         return "torch"
