@@ -21,6 +21,7 @@ import numpy as np
 
 from t2nav.core.contracts import Action, GoalImage, Observation
 from t2nav.core.record import AgentLog, EpisodeRecord, LoopEvent, RunTimings
+from t2nav.mapping.occupancy import OccupancyMap
 
 
 @dataclass
@@ -255,3 +256,20 @@ class NoIdWorld:
 
     def __getattr__(self, name):
         return getattr(self.world, name)
+
+
+def room_with_two_openings():
+    """A 4 m x 4 m known room centred at the origin, walls with openings east and west."""
+    occ = OccupancyMap(cell_m=0.05, size_m=10.0)
+    r0, c0 = occ.to_cell((-2.0, -2.0))
+    r1, c1 = occ.to_cell((2.0, 2.0))
+    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ.free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
+    occ.obstacle[r0 : r1 + 1, c0] = occ.obstacle[r0 : r1 + 1, c1] = True
+    # openings of 1 m in the east and west walls, centred at y = 0
+    ro0, _ = occ.to_cell((0.0, -0.5))
+    ro1, _ = occ.to_cell((0.0, 0.5))
+    occ.obstacle[ro0 : ro1 + 1, c0] = False
+    occ.obstacle[ro0 : ro1 + 1, c1] = False
+    return occ

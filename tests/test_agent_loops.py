@@ -7,30 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from fakes import room_with_two_openings
 
 from t2nav.agent import AgentConfig, T2NavAgent
 from t2nav.graphs.matching import MatchResult
-from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
 from t2nav.perception.config import EncoderConfig
 from t2nav.worlds.toy import two_room_world
-
-
-def room_with_two_openings():
-    """A known 4 m x 4 m room at the origin with 1 m openings east and west (as in
-    test_mapping_frontiers)."""
-    occ = OccupancyMap(cell_m=0.05, size_m=10.0)
-    r0, c0 = occ.to_cell((-2.0, -2.0))
-    r1, c1 = occ.to_cell((2.0, 2.0))
-    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
-    occ.free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
-    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
-    occ.obstacle[r0 : r1 + 1, c0] = occ.obstacle[r0 : r1 + 1, c1] = True
-    ro0, _ = occ.to_cell((0.0, -0.5))
-    ro1, _ = occ.to_cell((0.0, 0.5))
-    occ.obstacle[ro0 : ro1 + 1, c0] = False
-    occ.obstacle[ro0 : ro1 + 1, c1] = False
-    return occ
 
 
 def test_term_belief_resists_one_misleading_view():
