@@ -33,6 +33,7 @@ class FakeEpisode:
     goal_position: tuple
     object_category: str = "chair"
     info: dict = field(default_factory=dict)
+    goal_object_id: int = 1
 
 
 def fake_episodes(n: int = 6, seed: int = 0) -> list[FakeEpisode]:
@@ -72,6 +73,10 @@ class FakeWorld:
         self.max_steps = int(max_steps)
         self.closed = False
         self._img = np.zeros((4, 4, 3), np.uint8)
+        self.score_ids = True  # the scorer's id pass: the goal (id 1) is never drawn
+
+    def scorer_ids(self) -> np.ndarray:
+        return np.zeros((4, 4), np.int32)
 
     def _obs(self) -> Observation:
         c, s = math.cos(self._yaw0), math.sin(self._yaw0)

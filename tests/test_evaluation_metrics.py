@@ -32,9 +32,18 @@ L_PATH = [
 
 
 def test_keys_and_thresholds():
-    assert SUCCESS_DISTANCES_M == (1.0, 0.1)
+    assert SUCCESS_DISTANCES_M == (1.0, 0.2, 0.1)
+    assert metric_key("success", 0.2) == "success_0p2m"
     assert metric_key("spl", 0.1) == "spl_0p1m" and metric_key("success", 1) == "success_1m"
     assert metric_key("spl", 0.25) == "spl_0p25m"
+
+
+def test_success_at_0p2m_is_strict_and_between_the_others():
+    m = episode_metrics(L_PATH, True, 0.15, 0.8)
+    assert m["success_1m"] and m["success_0p2m"] and not m["success_0p1m"]
+    assert m["spl_0p2m"] == m["spl_1m"] and m["spl_0p1m"] == 0.0
+    m = episode_metrics(L_PATH, True, 0.2, 0.8)  # strict: exactly 0.2 m fails
+    assert m["success_1m"] and not m["success_0p2m"]
 
 
 def test_metric_names_are_result_line_fields():

@@ -51,7 +51,7 @@ def test_line_fields_and_metrics_match_a_hand_replay(tmp_path):
         expect_spl = (dist < 1.0) * d0 / max(d0, path)
         assert ln["spl_1m"] == pytest.approx(expect_spl, abs=1e-6)
         assert ln["loop_detections"] == len(out.agent.loop_detections)
-        assert ln["perception"] == "oracle" and ln["schema"] == 2
+        assert ln["perception"] == "oracle" and ln["schema"] == R.SCHEMA_VERSION
         assert ln["stop_kind"] == ("final_guess" if out.stopped else "none")  # no verification
         assert ln["lookalike"] == bool(ep.info.get("lookalike", False))
         assert 0 <= ln["loop_detections_true"] <= ln["loop_detections"]

@@ -1,4 +1,4 @@
-"""Instance-image-navigation metrics: success, SPL and distance to goal at two thresholds.
+"""Instance-image-navigation metrics: success, SPL and distance to goal at three thresholds.
 
 Definitions (habitat-lab's ``Success``, ``SPL`` and ``DistanceToGoal`` measures)
 ------------------------------------------------------------------------------
@@ -12,9 +12,11 @@ Definitions (habitat-lab's ``Success``, ``SPL`` and ``DistanceToGoal`` measures)
 
 Choices
 -------
-- Both thresholds are reported everywhere: 1.0 m (the paper's, UniGoal's and IEVE's protocol)
-  and 0.1 m (habitat-lab's InstanceImageNav benchmark). Metric names are the result line's
-  field names (:data:`t2nav.evaluation.runs.lines.FIELDS`): ``success_1m``, ``spl_0p1m``
+- Three thresholds, the success distances the field uses (:data:`SUCCESS_DISTANCES_M`):
+  1.0 m (the paper's and UniGoal's protocol), 0.2 m (habitat-lab's default ``Success``
+  measure, used by IEVE) and 0.1 m (habitat-lab's InstanceImageNav benchmark, used by
+  Mod-IIN). Metric names are the result line's field names
+  (:data:`t2nav.evaluation.runs.lines.FIELDS`): ``success_1m``, ``spl_0p2m``, ``spl_0p1m``
   (:func:`metric_key`), ``d0_m``, ``distance_to_goal_m``, ``path_length_m``.
 - :func:`record_metrics` is the one place where an episode's metrics are computed from the
   world (``t2nav run``, the runner, notebook 05 all call it).
@@ -38,6 +40,7 @@ from t2nav.core.record import EpisodeRecord
 
 __all__ = [
     "SUCCESS_DISTANCES_M",
+    "SUCCESS_DISTANCE_USERS",
     "episode_metrics",
     "metric_key",
     "path_length",
@@ -47,8 +50,16 @@ __all__ = [
     "summarize",
 ]
 
-#: Success thresholds in metres: the paper's protocol first, habitat-lab's benchmark second.
-SUCCESS_DISTANCES_M: tuple[float, ...] = (1.0, 0.1)
+#: Success thresholds in metres: the paper's (UniGoal's) 1.0 m first, then habitat-lab's
+#: default 0.2 m (IEVE) and its InstanceImageNav benchmark's 0.1 m (Mod-IIN).
+SUCCESS_DISTANCES_M: tuple[float, ...] = (1.0, 0.2, 0.1)
+
+#: Which methods report at each success distance (metres -> names), for table notes.
+SUCCESS_DISTANCE_USERS: dict[float, str] = {
+    1.0: "the paper, UniGoal",
+    0.2: "habitat-lab's default Success, IEVE",
+    0.1: "habitat-lab's InstanceImageNav benchmark, Mod-IIN",
+}
 
 
 def metric_key(name: str, success_distance_m: float) -> str:

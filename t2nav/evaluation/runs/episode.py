@@ -13,6 +13,11 @@
   last accepted verification), ``lookalike`` the episode's ``info["lookalike"]`` (False when
   absent), the loop ground truth from the world positions (:mod:`t2nav.evaluation.metrics.loops`),
   and ``git_commit`` / ``tree_clean`` as recorded when the run started.
+- **Schema 3 fields**: ``failure``, ``goal_frames_seen`` and ``goal_reached``
+  (:mod:`t2nav.evaluation.metrics.failures`) from world truth: the goal-pixel counts of a
+  world wrapped in :class:`~t2nav.evaluation.runs.visibility.GoalVisibility` (what
+  :meth:`EvalJob.make_world` builds) and the scene's objects; ``success_0p2m`` /
+  ``spl_0p2m`` with the other metrics.
 - **Logs** (optional, ``EvalJob.log_dir``): the slimmed record (:mod:`t2nav.evaluation.runs.logs`).
 
 Introduced in notebook 06.
@@ -26,7 +31,9 @@ from typing import Any
 import numpy as np
 
 from t2nav.core.record import EpisodeRecord
-from t2nav.evaluation.metrics.episode import record_metrics
+from t2nav.evaluation.metrics.episode import metric_key, record_metrics
+from t2nav.evaluation.metrics.failures import FailureConfig, failure_class
+from t2nav.evaluation.metrics.goal_truth import episode_facts
 from t2nav.evaluation.metrics.loops import loop_truth
 from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.lines import inference_backends, make_line, package_versions
@@ -63,6 +70,42 @@ def stop_kind(record: EpisodeRecord) -> str:
         return kind
     accepted = [v for v in record.agent.verifications if v.accepted]
     return "verified" if accepted and not accepted[-1].final_guess else "final_guess"
+
+
+def failure_fields(world, episode, record: EpisodeRecord, kind: str, metrics) -> dict[str, Any]:
+    """``failure``, ``goal_frames_seen`` and ``goal_reached`` of a finished episode.
+
+    ``world`` must be wrapped in :class:`~t2nav.evaluation.runs.visibility.GoalVisibility`
+    (its ``goal_pixels``, one count per recorded position); ``kind`` is :func:`stop_kind`'s,
+    ``metrics`` the episode's :func:`~t2nav.evaluation.metrics.episode.record_metrics`.
+
+    Raises
+    ------
+    ValueError
+        If the world has no goal-pixel counts, or not one per recorded position.
+
+    Introduced in notebook 06.
+    """
+    pixels = getattr(world, "goal_pixels", None)
+    if pixels is None:
+        raise ValueError(
+            f"episode {record.episode_id}: the world has no goal_pixels; wrap it in "
+            "t2nav.evaluation.runs.visibility.GoalVisibility (EvalJob.make_world does)"
+        )
+    if len(pixels) != len(record.positions):
+        raise ValueError(
+            f"episode {record.episode_id}: {len(pixels)} goal-pixel counts for "
+            f"{len(record.positions)} positions (was the world reset through its wrapper?)"
+        )
+    cfg = FailureConfig()
+    ok = bool(metrics[metric_key("success", cfg.success_distance_m)])
+    dist = float(metrics["distance_to_goal_m"])
+    facts = episode_facts(world, episode, record, pixels, world.frame_pixels, kind, ok, dist, cfg)
+    return {
+        "failure": failure_class(facts, cfg),
+        "goal_frames_seen": facts.goal_frames_seen,
+        "goal_reached": facts.goal_reached,
+    }
 
 
 def play(job, world, episode):
@@ -126,6 +169,7 @@ def result_line(
     """
     key = episode_key(episode)
     m = record_metrics(world, record)
+    kind = stop_kind(record)
     loops = loop_truth(record.positions, [e.t for e in record.agent.loop_detections])
     provenance = provenance or {}
     info = getattr(episode, "info", None) or {}
@@ -138,7 +182,8 @@ def result_line(
         config_hash=job.config_hash,
         seed=int(job.seed),
         perception=job.perception,
-        stop_kind=stop_kind(record),
+        stop_kind=kind,
+        **failure_fields(world, episode, record, kind, m),
         loop_detections=loops.detections,
         loop_detections_true=loops.detections_true,
         loop_true_events=len(loops.events),

@@ -8,6 +8,8 @@ perception, ``--set`` overrides).
 the agent configuration only (:data:`PERCEPTION_KEY`): the job reads it from there
 (:attr:`EvalJob.perception`) and derives the world's id pass from it
 (:attr:`EvalJob.render_ids`, passed to the world factory), so there is nothing to cross-check.
+The world a job makes is wrapped for the scorer's goal visibility
+(:mod:`t2nav.evaluation.runs.visibility`), which never reaches the agent.
 
 Introduced in notebook 06.
 """
@@ -29,6 +31,7 @@ from t2nav.evaluation.runs.datasets import (
 )
 from t2nav.evaluation.runs.episode import run_one
 from t2nav.evaluation.runs.lines import config_hash
+from t2nav.evaluation.runs.visibility import GoalVisibility
 from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent, world_factory
 from t2nav.perception.components import ID_READERS
 from t2nav.worlds.config import WorldConfig
@@ -109,10 +112,13 @@ class EvalJob:
         """Hash of the full agent + world configuration (:func:`~.lines.config_hash`)."""
         return config_hash(self.agent_config, self.world_config)
 
-    def make_world(self):
-        """A new world of this job (``world_factory`` with the derived ``render_ids``)."""
+    def make_world(self) -> GoalVisibility:
+        """A new world of this job (``world_factory`` with the derived ``render_ids``),
+        wrapped in :class:`~t2nav.evaluation.runs.visibility.GoalVisibility` so that the
+        scorer counts the goal's pixels in every frame (the agent's observations unchanged)."""
         kwargs = self.world_kwargs
-        return self.world_factory(self.world_config, render_ids=self.render_ids, **kwargs)
+        world = self.world_factory(self.world_config, render_ids=self.render_ids, **kwargs)
+        return GoalVisibility(world)
 
 
 def agent_config_for(

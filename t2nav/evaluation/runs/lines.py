@@ -22,6 +22,11 @@ here, each for a reason:
 - **Schema 2** adds ``perception``, ``stop_kind``, ``lookalike``, the loop ground truth
   (:mod:`t2nav.evaluation.metrics.loops`), ``git_commit`` and ``tree_clean``; files of another
   schema are refused when read (:func:`t2nav.evaluation.runs.files.read_results`).
+- **Schema 3** adds ``success_0p2m`` / ``spl_0p2m`` (habitat-lab's default 0.2 m success
+  distance), ``failure`` (the episode's class, :mod:`t2nav.evaluation.metrics.failures`),
+  ``goal_frames_seen`` (agent frames in which the goal covered the "seen" pixel share, counted
+  from an id pass only the scorer reads, :mod:`t2nav.evaluation.runs.visibility`) and
+  ``goal_reached`` (the agent came within 1.0 m of a goal view point at some step).
 - **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
   (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
 
@@ -42,7 +47,7 @@ from t2nav.perception.backends import backend_of
 from t2nav.perception.components import NETWORK_DETECTORS, NETWORK_ENCODERS
 
 #: Version of the line schema; bump when fields change meaning.
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 #: Fields of a result line, in the order they are written.
 FIELDS = (
@@ -57,6 +62,8 @@ FIELDS = (
     "seed",
     "success_1m",
     "spl_1m",
+    "success_0p2m",
+    "spl_0p2m",
     "success_0p1m",
     "spl_0p1m",
     "distance_to_goal_m",
@@ -65,6 +72,9 @@ FIELDS = (
     "steps",
     "stop_called",
     "stop_kind",
+    "failure",
+    "goal_frames_seen",
+    "goal_reached",
     "loop_detections",
     "loop_detections_true",
     "loop_true_events",

@@ -11,7 +11,9 @@ agent's perception (:attr:`EvalJob.render_ids`): learned perception runs with
 ``render_ids=False``, so the world renders no instance-id image at all and no world id can
 reach the agent. MiniHouseWorld switches its id pass off; HabitatWorld and MeshWorld have no
 such switch, so their factories refuse ``render_ids=False`` with a clear error rather than
-silently rendering ids: no fallback.
+silently rendering ids: no fallback. The MiniHouseWorld factory also switches on its
+scorer-only id pass (``score_ids=True``): the evaluation counts the goal's pixels in every
+frame from it (:mod:`t2nav.evaluation.runs.visibility`), and the agent never receives it.
 
 Introduced in notebook 06.
 """
@@ -36,14 +38,20 @@ def minihouse_world(
     render_ids: bool = True,
     scenes_dir: str | None = None,
     episodes_root: str | None = None,
+    score_ids: bool = True,
 ):
-    """The embedded MiniWorld house world (``render_ids=False``: no id pass at all).
+    """The embedded MiniWorld house world (``render_ids=False``: no id pass for the agent;
+    ``score_ids``: the scorer-only id pass of goal visibility, on by default).
 
     Introduced in notebook 06.
     """
     cls = lookup("world", "minihouse")
     return cls(
-        world_config, scenes_dir=scenes_dir, episodes_root=episodes_root, render_ids=render_ids
+        world_config,
+        scenes_dir=scenes_dir,
+        episodes_root=episodes_root,
+        render_ids=render_ids,
+        score_ids=score_ids,
     )
 
 

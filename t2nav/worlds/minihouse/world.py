@@ -43,6 +43,10 @@ Conventions and choices
 - Categories: ``Observation.categories`` is the scene's id -> category table.
 - Ids: with ``render_ids=False`` the id pass is skipped (``instance_ids`` None in
   observations and the goal image); RGB and depth are the same as with it (tested).
+- Scorer ids: ``score_ids=True`` renders the id pass of every agent frame for the evaluation
+  only. The frame's id image is kept for :meth:`scorer_ids` (read by
+  :class:`t2nav.evaluation.runs.visibility.GoalVisibility`) and never put in an
+  :class:`~t2nav.core.contracts.Observation` unless ``render_ids`` is True too.
 
 Introduced in notebook 05.
 """
@@ -91,6 +95,8 @@ class MiniHouseWorld(PlanarAgent):
     render_ids : render the instance-id pass. With False the id pass is never drawn:
         ``Observation.instance_ids`` and ``GoalImage.instance_ids`` are None (learned
         perception sees no world ids); ``Observation.categories`` stays filled.
+    score_ids : render each agent frame's id pass for the scorer only (:meth:`scorer_ids`),
+        whatever ``render_ids`` says; observations are unchanged by it.
 
     Introduced in notebook 05.
     """
@@ -103,9 +109,12 @@ class MiniHouseWorld(PlanarAgent):
         episodes_root: str | Path | None = None,
         max_cached_scenes: int = MAX_CACHED_SCENES,
         render_ids: bool = True,
+        score_ids: bool = False,
     ) -> None:
         self.config = config if config is not None else WorldConfig()
         self.render_ids = bool(render_ids)
+        self.score_ids = bool(score_ids)
+        self._scorer_ids: np.ndarray | None = None
         self.episodes_root = episodes_root
         self._goals: dict = {}
         if dataset is not None:
@@ -277,14 +286,30 @@ class MiniHouseWorld(PlanarAgent):
         p = np.asarray(position_xyz, dtype=float) + np.array([0.0, self.config.camera_height_m, 0])
         return self.render_view(p, yaw_rad, scene_id=scene_id, ids=ids)
 
+    def scorer_ids(self) -> np.ndarray:
+        """The last agent frame's id image (H, W) int32, for the scorer only.
+
+        Raises
+        ------
+        RuntimeError
+            Without ``score_ids`` or before the first observation.
+        """
+        if not self.score_ids or self._scorer_ids is None:
+            raise RuntimeError(
+                "MiniHouseWorld.scorer_ids: construct the world with score_ids=True and reset "
+                "an episode first"
+            )
+        return self._scorer_ids
+
     def _observe(self) -> Observation:
         rgb, depth, ids = self.render_agent_view(
-            self.agent_position(), self._yaw, ids=self.render_ids
+            self.agent_position(), self._yaw, ids=self.render_ids or self.score_ids
         )
+        self._scorer_ids = ids if self.score_ids else None
         return Observation(
             rgb=rgb,
             depth=depth,
-            instance_ids=ids,
+            instance_ids=ids if self.render_ids else None,
             pose=self.pose(),
             goal=self._goal_image,
             collided=bool(self._collided),
