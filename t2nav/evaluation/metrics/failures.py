@@ -191,7 +191,9 @@ def failure_class(facts: EpisodeFacts, config: FailureConfig | None = None) -> s
     cfg = config or FailureConfig()
     f = facts
     if f.stop_kind not in ("verified", "final_guess", "none"):
-        raise ValueError(f"EpisodeFacts.stop_kind must be verified, final_guess or none, got {f.stop_kind!r}")
+        raise ValueError(
+            f"EpisodeFacts.stop_kind must be verified, final_guess or none, got {f.stop_kind!r}"
+        )
     stopped = f.stop_kind != "none"
     if f.success:
         if not stopped:

@@ -9,9 +9,10 @@
   both perceptions side by side (learned, then oracle), with N, 95% percentile-bootstrap
   intervals for SR and SPL at 1.0 m and the kit's paired difference to its own baseline
   under the same perception.
-- Stop kinds, the 0.1 m metrics and loop-detection precision / recall per configuration are
-  :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
-  :mod:`t2nav.evaluation.reporting.module_effects`.
+- Stop kinds, the 0.2 m and 0.1 m metrics and loop-detection precision / recall per
+  configuration are :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
+  :mod:`t2nav.evaluation.reporting.module_effects`; why episodes fail, and which failures each
+  module fixes, :mod:`t2nav.evaluation.reporting.failures`.
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
@@ -35,6 +36,7 @@ from t2nav.evaluation.reporting.cited import (
     TABLE2_LABEL_NOTE,
     TABLE2_PAPER,
 )
+from t2nav.evaluation.reporting.failures import failures_table, transitions_table
 from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.stats import paired_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
@@ -60,9 +62,8 @@ def _source(dataset: str, lines: Sequence[dict[str, Any]]) -> str:
 
 def _kit_cells(lines, n_resamples: int, seed: int) -> dict[str, str]:
     s = summarize(lines, n_resamples=n_resamples, seed=seed)
-    return {k: s[k].fmt(1) for k in ("success_1m", "spl_1m", "success_0p1m", "spl_0p1m")} | {
-        "n": str(s.n)
-    }
+    keys = ("success_1m", "spl_1m", "success_0p2m", "spl_0p2m", "success_0p1m", "spl_0p1m")
+    return {k: s[k].fmt(1) for k in keys} | {"n": str(s.n)}
 
 
 def table_one(
@@ -85,6 +86,8 @@ def table_one(
         "Input",
         "SR ↑",
         "SPL ↑",
+        "SR@0.2m",
+        "SPL@0.2m",
         "SR@0.1m",
         "SPL@0.1m",
         "N",
@@ -99,6 +102,8 @@ def table_one(
                 r.inputs,
                 f"{r.sr:.1f}",
                 f"{r.spl:.1f}",
+                "–",
+                "–",
                 "–",
                 "–",
                 "–",
@@ -119,6 +124,8 @@ def table_one(
                     "RGBD++",
                     c["success_1m"],
                     c["spl_1m"],
+                    c["success_0p2m"],
+                    c["spl_0p2m"],
                     c["success_0p1m"],
                     c["spl_0p1m"],
                     c["n"],
@@ -129,13 +136,14 @@ def table_one(
         TABLE1_CITED_NOTE,
         "Kit rows: mean in percent with a 95% percentile-bootstrap interval over episodes "
         f"({n_resamples} resamples, seed {seed}); SR/SPL columns use success within 1.0 m, as the "
-        "paper does; the 0.1 m columns use habitat-lab's benchmark success distance.",
+        "paper and UniGoal do; the 0.2 m columns habitat-lab's default success distance"
+        " (IEVE's), the 0.1 m columns habitat-lab's InstanceImageNav benchmark's (Mod-IIN's).",
         "The kit's rows come from its own houses, with the perception the row names (oracle:"
         " exact masks and labels from the world; learned: the kit's detector on RGB, no world"
         " ids); they are not comparable number for number with the HM3D rows above.",
     ]
     caption = "Table I: instance-image navigation (SR / SPL, %)"
-    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrl", wide=True)
+    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrrrl", wide=True)
 
 
 def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
@@ -199,7 +207,8 @@ def write_tables(
     seed: int = 0,
     perceptions: Sequence[str] | None = None,
 ) -> list[Path]:
-    """Write Table I, Table II, ``stops_loops`` and ``module_effects`` to ``out_dir``.
+    """Write Table I, Table II, ``stops_loops``, ``failures``, ``module_effects`` and
+    ``failure_transitions`` to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
     for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
@@ -227,9 +236,11 @@ def write_tables(
         ("table1", table_one(runs, dataset, n_resamples, seed)),
         ("table2", table_two(runs, n_resamples, seed)),
         ("stops_loops", stops_and_loops(runs)),
+        ("failures", failures_table(runs)),
     ]
     if any(len(r) > 1 for r in runs.values()):
         tables.append(("module_effects", module_effects(runs, n_resamples, seed)))
+        tables.append(("failure_transitions", transitions_table(runs)))
     for name, table in tables:
         for ext, text in (
             ("md", table.to_markdown()),

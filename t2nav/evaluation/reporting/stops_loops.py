@@ -66,7 +66,8 @@ def _ratio(num: int, den: int) -> str:
 
 
 def stops_and_loops(runs: dict) -> Table:
-    """Per perception and configuration: stop kinds, SR / SPL at 0.1 m, loop precision / recall.
+    """Per perception and configuration: stop kinds, SR / SPL at 0.2 m and 0.1 m, loop
+    precision / recall.
 
     Parameters
     ----------
@@ -81,6 +82,8 @@ def stops_and_loops(runs: dict) -> Table:
         "Verified",
         "Final guess",
         "No stop",
+        "SR@0.2m",
+        "SPL@0.2m",
         "SR@0.1m",
         "SPL@0.1m",
         "Loop detections",
@@ -105,6 +108,8 @@ def stops_and_loops(runs: dict) -> Table:
                     str(stops["verified"]),
                     str(stops["final_guess"]),
                     str(stops["none"]),
+                    _mean_pct(lines, "success_0p2m"),
+                    _mean_pct(lines, "spl_0p2m"),
                     _mean_pct(lines, "success_0p1m"),
                     _mean_pct(lines, "spl_0p1m"),
                     str(lp["detections"]),
@@ -116,7 +121,8 @@ def stops_and_loops(runs: dict) -> Table:
     notes = [
         "Stops: verified = STOP after a passed verification; final guess = STOP at the best"
         " candidate seen once the final-guess phase began (no threshold); no stop = step budget"
-        " spent. SR / SPL at 0.1 m (habitat-lab's success distance): means over episodes.",
+        " spent. SR / SPL at 0.2 m (habitat-lab's default, IEVE's) and 0.1 m (habitat-lab's"
+        " InstanceImageNav benchmark, Mod-IIN's success distance): means over episodes.",
         "Loop detection against ground-truth revisits computed from the world positions after"
         " the episode (never shown to the agent): a revisit is a return to within 1.0 m of a"
         " place visited at least 30 steps earlier after being more than 2.0 m away from it; a"
@@ -130,6 +136,6 @@ def stops_and_loops(runs: dict) -> Table:
         rows,
         "Stops and loop detections per configuration",
         notes,
-        align="llrrrrrrrrrr",
+        align="llrrrrrrrrrrrr",
         wide=True,
     )
