@@ -14,6 +14,8 @@ def _line(cfg, i, s):
         episode_id=str(i), scene_id="h", object_category="chair", split="embedded/val",
         config=cfg, perception="oracle", config_hash="h" + cfg, seed=0, success_1m=s,
         spl_1m=0.5 * s, success_0p1m=False, spl_0p1m=0.0, distance_to_goal_m=0.5,
+        success_0p2m=False, spl_0p2m=0.0, failure="verified" if s else "stopped_elsewhere",
+        goal_frames_seen=2, goal_reached=bool(s),
         path_length_m=3.0, d0_m=2.0, steps=10, stop_called=True, stop_kind="verified",
         loop_detections=0, loop_detections_true=0, loop_true_events=0, loop_events_detected=0,
         distractors=0, lookalike=False, data_hash="", git_commit=None, tree_clean=None,

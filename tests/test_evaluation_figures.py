@@ -96,6 +96,8 @@ def _line(cfg, eid, scene, path, succ=True):
         episode_id=eid, scene_id=scene, object_category="chair", split="t", config=cfg,
         perception="oracle", config_hash="h" + cfg, seed=0, success_1m=succ, spl_1m=0.5 * succ,
         success_0p1m=False, spl_0p1m=0.0, distance_to_goal_m=0.5, path_length_m=path, d0_m=2.0,
+        success_0p2m=False, spl_0p2m=0.0, failure="verified" if succ else "stopped_near",
+        goal_frames_seen=1, goal_reached=succ,
         steps=10, stop_called=True, stop_kind="verified", loop_detections=0,
         loop_detections_true=0, loop_true_events=0, loop_events_detected=0, distractors=0,
         lookalike=False, data_hash="", git_commit=None, tree_clean=None, wall_time_s=0.1,
@@ -166,4 +168,4 @@ def test_plot_summary_returns_axes():
     runs = {"baseline": [_line("baseline", str(i), "s", 3.0, i % 2 == 0) for i in range(6)]}
     ax = plot_summary(runs, n_resamples=100)
     assert ax.get_ylabel() == "percent"
-    assert len(ax.patches) == 4
+    assert len(ax.patches) == 6  # SR and SPL at 1.0, 0.2 and 0.1 m

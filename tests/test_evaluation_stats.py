@@ -74,6 +74,8 @@ def _lines(successes, spls, scene="s"):
             "scene_id": scene,
             "success_1m": bool(s),
             "spl_1m": p,
+            "success_0p2m": False,
+            "spl_0p2m": 0.0,
             "success_0p1m": False,
             "spl_0p1m": 0.0,
         }

@@ -67,6 +67,8 @@ def _lines(cfg, succ, spl, perception="oracle", **extra):
             seed=0,
             success_1m=bool(s),
             spl_1m=p,
+            success_0p2m=False,
+            spl_0p2m=0.0,
             success_0p1m=False,
             spl_0p1m=0.0,
             distance_to_goal_m=0.5,
@@ -75,6 +77,9 @@ def _lines(cfg, succ, spl, perception="oracle", **extra):
             steps=20,
             stop_called=True,
             stop_kind="verified",
+            failure="verified" if s else "stopped_elsewhere",
+            goal_frames_seen=3,
+            goal_reached=bool(s),
             loop_detections=0,
             loop_detections_true=0,
             loop_true_events=0,
@@ -138,8 +143,9 @@ def test_stops_and_loop_precision_recall():
     t = stops_and_loops({"tslc": lines, "baseline": _lines("baseline", [0], [0.0])})
     rows = {r[1]: r for r in t.rows}
     assert rows["tslc"][:6] == ["oracle", "tslc", "3", "1", "1", "1"]
-    assert rows["tslc"][8:] == ["4", "0.75 (3/4)", "2", "0.25 (1/4)"]
-    assert rows["baseline"][8:] == ["0", "– (no TSLC)", "0", "– (no TSLC)"]  # no detector
+    assert rows["tslc"][6:10] == ["0.0", "0.0", "0.0", "0.0"]  # SR / SPL at 0.2 m, 0.1 m
+    assert rows["tslc"][10:] == ["4", "0.75 (3/4)", "2", "0.25 (1/4)"]
+    assert rows["baseline"][10:] == ["0", "– (no TSLC)", "0", "– (no TSLC)"]  # no detector
     assert loop_scores(lines)["precision"] == pytest.approx(0.75)
     assert stop_counts(lines) == {"verified": 1, "final_guess": 1, "none": 1}
     lines[0].update(loop_detections=0, loop_detections_true=0, loop_events_detected=0)
