@@ -150,7 +150,7 @@ def test_stops_and_loop_precision_recall():
     assert stop_counts(lines) == {"verified": 1, "final_guess": 1, "none": 1}
     lines[0].update(loop_detections=0, loop_detections_true=0, loop_events_detected=0)
     t = stops_and_loops({"tslc": lines})
-    assert t.rows[0][8:] == ["0", "–", "2", "0.00 (0/4)"]
+    assert t.rows[0][10:] == ["0", "–", "2", "0.00 (0/4)"]
 
 
 def test_table_one_marks_cited_rows(tmp_path):
@@ -194,7 +194,8 @@ def test_write_and_load(tmp_path):
                 w.write(ln)
     paths = write_tables(tmp_path, tmp_path / "out", n_resamples=100)
     assert sorted(p.name for p in paths) == sorted(
-        [f"{t}.{e}" for t in ("module_effects", "stops_loops", "table1", "table2")
+        [f"{t}.{e}" for t in ("module_effects", "stops_loops", "table1", "table2",
+                              "failures", "failure_transitions")
          for e in ("md", "tex", "json")] + ["params.json"]
     )  # fmt: skip
     doc = json.loads((tmp_path / "out" / "table2.json").read_text())
