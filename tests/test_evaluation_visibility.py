@@ -89,3 +89,36 @@ def test_actions_are_identical_with_and_without_the_scorer(perception):
     assert len(env.goal_pixels) == len(scored.positions)
     if perception == "learned":  # the agent never saw an id image, with or without the scorer
         assert all(ids is None for ids in seen_ids)
+
+
+def test_ci_lines_carry_the_failure_fields(tmp_path):
+    """End to end on the ci split (oracle, 2 short episodes): schema-3 fields on every line."""
+    if importlib.util.find_spec("miniworld") is None:
+        pytest.skip("MiniWorld is not installed (pip install miniworld, or ./setup.sh)")
+    from t2nav.evaluation.metrics.failures import FAILURE_CLASSES
+    from t2nav.evaluation.runs.job import build_job
+    from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION
+    from t2nav.evaluation.runs.runner import evaluate
+    from t2nav.worlds.episodes import load_split
+
+    job = build_job("baseline", "embedded", "ci", perception="oracle",
+                    world_overrides={"max_steps": 60})  # fmt: skip
+    eps = load_split(None, "ci").episodes[:2]
+    lines = evaluate(job, eps, tmp_path / "baseline.jsonl", progress=False)
+    assert len(lines) == 2
+    for ln in lines:
+        assert list(ln) == list(FIELDS) and ln["schema"] == SCHEMA_VERSION == 3
+        assert ln["failure"] in FAILURE_CLASSES
+        assert 0 <= ln["goal_frames_seen"] <= ln["steps"] + 1
+        assert isinstance(ln["goal_reached"], bool)
+        assert ln["success_0p2m"] <= ln["success_1m"] and ln["success_0p1m"] <= ln["success_0p2m"]
+        if ln["success_1m"]:
+            assert ln["failure"] == ln["stop_kind"] and ln["goal_reached"]
+        elif not ln["stop_called"]:
+            assert ln["failure"] in (
+                "budget_spent_seen",
+                "budget_spent_unseen",
+                "targeted_rejected",
+            )
+        if ln["failure"] in ("budget_spent_unseen", "never_seen"):
+            assert ln["goal_frames_seen"] == 0
