@@ -71,8 +71,9 @@ def test_actions_are_identical_with_and_without_the_scorer(perception):
     wc = WorldConfig(max_steps=50)
     cfg = AgentConfig.ablation("full", detector=DetectorConfig(perception))
     ep = load_split(None, "ci").episodes[0]
-    runs, seen_ids = [], []
+    runs = []
     for score in (False, True):
+        seen_ids = []
         world = MiniHouseWorld(wc, render_ids=render_ids, score_ids=score)
         env = GoalVisibility(world) if score else world
         try:
@@ -89,6 +90,11 @@ def test_actions_are_identical_with_and_without_the_scorer(perception):
     assert len(env.goal_pixels) == len(scored.positions)
     if perception == "learned":  # the agent never saw an id image, with or without the scorer
         assert all(ids is None for ids in seen_ids)
+    else:  # the scorer's id pass is the one the oracle reads
+        counts = [int(np.count_nonzero(ids == ep.goal_object_id)) for ids in seen_ids]
+        assert counts == env.goal_pixels[: len(counts)]
+    with pytest.raises(RuntimeError, match="score_ids=True"):
+        MiniHouseWorld(wc).scorer_ids()
 
 
 def test_ci_lines_carry_the_failure_fields(tmp_path):
