@@ -1,5 +1,6 @@
-"""Benchmark v2 (scene version 2): spec colours, look-alikes, neighbours in goal images, goal
-cameras independent of the agent, household categories, the train split, no id pass."""
+"""Benchmark v2's guarantees, kept by v3 (scene version 3): spec colours, look-alikes,
+neighbours in goal images, goal cameras independent of the agent (v3: GOAT-bench's rules,
+test_worlds_goals_v3), household categories, the train split, no id pass."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
+from t2nav.core.frames import quaternion_to_pitch
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.episodes import load_split
 from t2nav.worlds.generate import SPLITS, GenerateConfig
@@ -45,9 +47,9 @@ def test_splits_disjoint_and_train_seeds():
 
 def test_version_recorded_in_specs_and_episodes(split):
     _, ds, specs = split
-    assert SCENE_VERSION == 2
-    assert all(s.version == 2 for s in specs.values())
-    assert all(e.info["scene_version"] == 2 for e in ds.episodes)
+    assert SCENE_VERSION == 3
+    assert all(s.version == 3 for s in specs.values())
+    assert all(e.info["scene_version"] == 3 for e in ds.episodes)
 
 
 def test_lookalike_share_and_twins_are_real(split):
@@ -82,18 +84,20 @@ def test_goal_categories_are_household(split):
 def test_goal_cameras_independent_of_agent(split):
     _, ds, _ = split
     agent = WorldConfig()
-    heights, hfovs, sides = [], [], []
+    heights, hfovs, pitches = [], [], []
     for g in ds.goals.values():
         for ig in g.image_goals:
             h, w = ig.image_dimensions
-            assert h == w and CFG.goal_image_side_px[0] <= w <= CFG.goal_image_side_px[1]
+            assert h == w == CFG.goal_image_side_px  # v3: one size, as GOAT-bench's 512 x 512
             assert CFG.goal_camera_height_m[0] <= ig.position[1] <= CFG.goal_camera_height_m[1]
             assert CFG.goal_hfov_deg[0] <= ig.hfov <= CFG.goal_hfov_deg[1]
             heights.append(ig.position[1])
             hfovs.append(ig.hfov)
-            sides.append(w)
+            pitches.append(quaternion_to_pitch(ig.rotation))
     assert np.mean(np.isclose(heights, agent.camera_height_m, atol=0.01)) < 0.2
-    assert np.std(heights) > 0.1 and np.std(hfovs) > 8.0 and len(set(sides)) > 3
+    assert np.std(heights) > 0.1 and np.std(hfovs) > 8.0
+    assert np.std(np.degrees(pitches)) > 5.0  # the agent's camera is level, goal cameras tilt
+    assert (w, w) != (agent.height_px, agent.width_px)
 
 
 @needs_miniworld

@@ -28,6 +28,7 @@ from t2nav.worlds.generate import (  # noqa: E402
     navigability_checker,
     project_box_iou,
 )
+from t2nav.worlds.generate.goals import min_frame_coverage  # noqa: E402
 from t2nav.worlds.geodesic import GeodesicMap  # noqa: E402
 from t2nav.worlds.minihouse import MiniHouseWorld  # noqa: E402
 from t2nav.worlds.scene import load_scene, scenes_dir  # noqa: E402
@@ -93,20 +94,22 @@ def test_several_same_category_instances_in_most_episodes(split):
 
 
 def test_image_goals_meet_coverage_thresholds(split):
+    """Benchmark v3: GOAT-bench's bars (object coverage > 0.7, frame coverage > the area line);
+    the camera rules themselves are checked in test_worlds_goals_v3."""
     _, ds, specs = split
     wc = WorldConfig()
     for key, g in ds.goals.items():
         spec = specs[key.rsplit("_", 1)[0]]
         obj = spec.object(g.object_id)
         for ig in g.image_goals:
-            assert CFG.min_frame_coverage <= ig.frame_coverage <= CFG.max_frame_coverage
-            assert ig.object_coverage >= CFG.min_object_coverage
+            assert ig.frame_coverage > min_frame_coverage(obj, CFG)
+            assert ig.object_coverage > CFG.min_object_coverage
             # goal cameras are the generator's own, not the agent's (test_benchmark_v2)
             assert CFG.goal_hfov_deg[0] <= ig.hfov <= CFG.goal_hfov_deg[1]
             assert CFG.goal_camera_height_m[0] <= ig.position[1] <= CFG.goal_camera_height_m[1]
             assert ig.image_dimensions != (wc.height_px, wc.width_px)
-            d = float(spec.object_distance(np.array(ig.position)[[0, 2]], obj))
-            assert CFG.image_min_distance_m - 1e-6 <= d <= CFG.image_max_distance_m + 1e-6
+            d = math.dist(np.array(ig.position)[[0, 2]], np.array(g.position)[[0, 2]])
+            assert min(CFG.goal_ring_radii_m) - 1e-4 <= d <= max(CFG.goal_ring_radii_m) + 1e-4
 
 
 def test_start_distances_recomputed(split):

@@ -20,7 +20,7 @@ pytest.importorskip("moderngl")
 if importlib.util.find_spec("miniworld") is None:  # the export reads MiniWorld's assets
     pytest.skip("needs MiniWorld: pip install miniworld", allow_module_level=True)
 
-from t2nav.core.frames import quaternion_to_yaw  # noqa: E402
+from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw  # noqa: E402
 from t2nav.worlds.config import WorldConfig  # noqa: E402
 from t2nav.worlds.mesh.navmap import NavMap  # noqa: E402
 from t2nav.worlds.mesh.world import MeshWorld  # noqa: E402
@@ -58,7 +58,8 @@ def test_depth_and_ids_match_minihouse(world_ds):
             for pos, rot in ((cam, yaw), (g.position, g.rotation)):
                 _, d1, i1 = world.render_view(pos, rot)
                 y2 = rot if np.ndim(rot) == 0 else quaternion_to_yaw(rot)
-                _, d2, i2 = mini.render_view(pos, y2, scene_id=sid)
+                p2 = 0.0 if np.ndim(rot) == 0 else quaternion_to_pitch(rot)  # goal cameras pitch
+                _, d2, i2 = mini.render_view(pos, y2, scene_id=sid, pitch_rad=p2)
                 assert np.median(np.abs(d1 - d2)) < 1e-3
                 assert np.mean(i1 == i2) > 0.99
     finally:
@@ -84,8 +85,10 @@ def test_goal_objects_look_as_in_minihouse(world_ds):
             g = world.goal.image_goals[ep.goal_image_id]
             rgb1, _, ids1 = world.render_view(g.position, g.rotation, g.hfov, g.image_dimensions)
             sid = ep.scene_id.split("/")[-1][:-4]
-            rgb2, _, _ = mini.render_view(g.position, quaternion_to_yaw(g.rotation), g.hfov,
-                                          g.image_dimensions, scene_id=sid)  # fmt: skip
+            yaw, pitch = quaternion_to_yaw(g.rotation), quaternion_to_pitch(g.rotation)
+            rgb2, _, _ = mini.render_view(
+                g.position, yaw, g.hfov, g.image_dimensions, scene_id=sid, pitch_rad=pitch
+            )
             obj = ids1 == ep.goal_object_id
             diff = np.abs(rgb1[obj].astype(int) - rgb2[obj]).mean(axis=0)
             assert np.all(diff < 2.0), (ep.episode_id, diff)  # 93 before the fix

@@ -5,7 +5,9 @@ Frames
 - *World*: habitat's, positions ``[x, y, z]`` m with y up (MiniWorld agrees); the ground
   plane is x-z. A heading ``yaw`` (rad) is a rotation about +y; ``yaw = 0`` looks along -z,
   so the forward vector is ``(-sin yaw, 0, -cos yaw)`` (:func:`heading_vector`) and turning
-  left adds to ``yaw``. Quaternions are ``[x, y, z, w]`` (:func:`yaw_to_quaternion`).
+  left adds to ``yaw``. Quaternions are ``[x, y, z, w]`` (:func:`yaw_to_quaternion`). A camera
+  may also pitch (goal images): yaw about +y, then ``pitch`` about the camera's own x axis,
+  positive looking up (:func:`yaw_pitch_to_quaternion`, :func:`quaternion_to_pitch`).
 - *Episode*: the agent's GPS + compass frame of :mod:`t2nav.core.contracts`: origin at the start,
   x along the start heading, y to the left, z up (height above the floor), theta
   counter-clockwise (:func:`world_to_episode`, :func:`episode_to_world`).
@@ -34,11 +36,13 @@ __all__ = [
     "episode_to_world",
     "heading_vector",
     "intrinsics_for",
+    "quaternion_to_pitch",
     "quaternion_to_yaw",
     "to_episode_frame",
     "vertical_fov_deg",
     "world_to_episode",
     "wrap_angle",
+    "yaw_pitch_to_quaternion",
     "yaw_to_quaternion",
 ]
 
@@ -80,6 +84,33 @@ def quaternion_to_yaw(q) -> float:
     fx = -2.0 * (x * z + w * y)
     fz = -(1.0 - 2.0 * (x * x + y * y))
     return math.atan2(-fx, -fz)
+
+
+def yaw_pitch_to_quaternion(yaw_rad: float, pitch_rad: float) -> tuple[float, float, float, float]:
+    """Quaternion [x, y, z, w] of a yaw about +y followed by a pitch about the local x axis.
+
+    ``pitch_rad > 0`` looks up. The forward (-z) axis becomes
+    ``(-cos p sin y, sin p, -cos p cos y)``; ``pitch_rad = 0`` gives :func:`yaw_to_quaternion`.
+
+    Introduced in notebook 05.
+    """
+    hy, hp = 0.5 * float(yaw_rad), 0.5 * float(pitch_rad)
+    cy, sy, cp, sp = math.cos(hy), math.sin(hy), math.cos(hp), math.sin(hp)
+    return (cy * sp, sy * cp, 0.0 - sy * sp, cy * cp)
+
+
+def quaternion_to_pitch(q) -> float:
+    """Pitch (rad, in [-pi/2, pi/2], up positive) of the forward (-z) axis of ``q`` = [x, y, z, w].
+
+    Introduced in notebook 05.
+    """
+    x, y, z, w = (float(v) for v in q)
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if not n > 0.0:
+        raise ValueError(f"quaternion_to_pitch: q must be non-zero, got {q!r}")
+    x, y, z, w = x / n, y / n, z / n, w / n
+    fy = 2.0 * (w * x - y * z)  # y of R @ (0, 0, -1)
+    return math.asin(max(-1.0, min(1.0, fy)))
 
 
 def heading_vector(yaw_rad: float) -> np.ndarray:

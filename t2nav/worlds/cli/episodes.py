@@ -10,6 +10,9 @@
 - ``t2nav episodes validate --split ci`` loads a split with the shared loader, checks that
   every start and view point is navigable in its house, and prints counts, the start-distance
   spread and the files' SHA-256 (for the data registry).
+- ``t2nav episodes stats --split all --compare OTHER_ROOT`` prints the goal images' object and
+  frame coverage, camera height, HFOV, pitch and distance (median [min, max]) per split, for
+  the shipped files and, with ``--compare``, another episodes folder (e.g. an older version).
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import numpy as np
 
 from t2nav.worlds.episodes import load_split, split_path
 from t2nav.worlds.generate import SPLITS, generate_split, navigability_checker
+from t2nav.worlds.generate.stats import goal_image_stats, stats_table
 from t2nav.worlds.scene import scenes_dir
 
 
@@ -103,6 +107,18 @@ def _validate(args) -> int:
     return 0
 
 
+def _stats(args) -> int:
+    columns = {}
+    for root in [args.root] + ([args.compare] if args.compare else []):
+        for split in _splits(args.split):
+            ds = load_split(root, split)
+            versions = sorted({e.info.get("scene_version", "?") for e in ds.episodes})
+            name = f"{split} v{'/'.join(str(v) for v in versions)}"
+            columns[name] = goal_image_stats(ds)
+    print(stats_table(columns))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``t2nav episodes``. Introduced in notebook 05."""
     p = argparse.ArgumentParser(prog="t2nav episodes", description=__doc__.split("\n")[0])
@@ -111,15 +127,20 @@ def main(argv: list[str] | None = None) -> int:
         ("generate", "generate a split's houses and episodes from its seeds"),
         ("verify", "regenerate a split in a temporary folder and compare with the shipped files"),
         ("validate", "load a split, check every field and navigability, print checksums"),
+        ("stats", "goal-image statistics (coverages, camera) per split, as a markdown table"),
     ):
         s = sub.add_parser(name, help=text, description=text)
         s.add_argument(
             "--split",
             required=True,
-            help="ci, val or train (see t2nav.worlds.generate); 'all' for generate and verify",
+            help="ci, val or train (see t2nav.worlds.generate); 'all' for generate, verify, stats",
         )
         s.add_argument("--root", default=None, help="episodes folder (default: shipped data)")
         s.add_argument("--scenes", default=None, help="scene specs folder (default: shipped)")
+        if name == "stats":
+            s.add_argument(
+                "--compare", default=None, help="a second episodes folder, in more columns"
+            )
         if name == "validate":
             s.add_argument(
                 "--no-navigability",
@@ -128,7 +149,8 @@ def main(argv: list[str] | None = None) -> int:
             )
     args = p.parse_args(argv)
     try:
-        return {"generate": _generate, "verify": _verify, "validate": _validate}[args.cmd](args)
+        cmds = {"generate": _generate, "verify": _verify, "validate": _validate, "stats": _stats}
+        return cmds[args.cmd](args)
     except ValueError as exc:
         print(f"t2nav episodes {args.cmd}: {exc}", file=sys.stderr)
         return 1

@@ -33,32 +33,36 @@ Choices
   dropped). A goal needs at least 10 view points (0.1 m^2 of view region), so no goal hides
   in a corner reachable from one spot only. The 0.10 m lattice keeps every point of the view
   region within 0.071 m of a view point, so habitat's 0.1 m success threshold is attainable.
-- Goal cameras, independent of the agent (as in Krantz et al. 2022, "Instance-Specific
-  Image Goal Navigation", arXiv 2211.15876, whose goal images are "taken with camera
-  parameters independent of the agent"): each goal image draws its own camera height
-  uniform in [0.8, 1.5] m, hfov uniform in [60, 120] deg and a square image of side
-  uniform in [128, 192] px (:func:`~t2nav.worlds.generate.goals.goal_camera`), stored in
-  ``image_goals`` (``position[1]`` = camera height, ``hfov``, ``image_dimensions``), no
-  pitch. Source of the numbers: the kit could not verify the sampled ranges in the paper's
-  or habitat-lab's text (the stored copies show the abstract and introduction only), so the
-  height and hfov ranges are the kit's choice: a person holding a camera from sitting to
-  standing height, with normal to wide-angle lenses.
-  Size: habitat's IIN goal images are larger than its 640 x 480 agent camera; the kit's
-  agent camera is 160 x 120 (a quarter), so sides of 128-192 px keep the goal image about
-  as detailed relative to the agent's view while keeping the generator fast. The agent's own
-  camera stays habitat IIN's (:class:`~t2nav.worlds.config.WorldConfig`: 0.88 m, 79 deg).
-  Acceptance (below) favours lower cameras, as a level camera high above a low object cuts
-  it off: accepted val goal images have heights 0.80-1.49 m (median 1.09 m) and hfov
-  60.5-119.8 deg (median 86 deg).
-- Goal images (habitat's ``image_goals``): camera on a free cell 0.5-3.0 m from the
-  footprint, aimed at the object centre with up to +-12 deg of yaw jitter, up to 60
-  candidates. Each candidate is rendered once at twice
-  the width and height with the same focal length (its centre crop is the goal image), so
-  ``frame_coverage`` = object pixels / frame pixels and ``object_coverage`` = the object's
-  visible pixels inside the frame / in the wide render (1.0 = not cut off by the frame border).
-  Kept if ``frame_coverage`` in [0.04, 0.60], ``object_coverage`` >= 0.95 and at most 10% of
-  the object's projected 3-D box is hidden by nearer surfaces (other furniture, a wall edge:
-  pixels over 0.15 m in front of the object's nearest pixel); up to 3 per goal.
+- Goal images (scene version 3), GOAT-bench's InstanceImageNav rules
+  (``goat/dataset/iin_goal_generator.py``; :func:`~t2nav.worlds.generate.goals.image_goals`):
+  camera positions on rings of radius 0.5, 1.0, 1.5 and 2.0 m around the object's box centre,
+  one every 10 deg, kept when they lie in the reachable free space (the 5 cm grid eroded by
+  the agent radius, so never inside a wall or an object); visited in a seeded random order,
+  each with its own camera: height uniform in [0.8, 1.5] m, HFOV a whole number of degrees
+  uniform in [60, 120], yaw and pitch aimed at the box centre plus uniform +-5 deg jitter
+  each (stored in ``image_goals``: ``position[1]`` = camera height, ``rotation`` = yaw then
+  pitch, :func:`t2nav.core.frames.yaw_pitch_to_quaternion`). A candidate is kept when
+  object coverage > 0.7 and frame coverage > 0.0232 * A + 0.02, and (v2's guarantee above)
+  a neighbour shows; the first 3 kept make the goal's images. An object none of whose
+  candidates passes is skipped as a goal (the next candidate object of the house is tried).
+  Definitions here: frame coverage = the object's visible pixels / image pixels; object
+  coverage = its visible pixels in the image / the pixels of its full, unoccluded projection
+  (the object drawn alone, :meth:`~t2nav.worlds.minihouse.MiniHouseWorld.render_object_mask`,
+  in a 3x wider render of the same focal length; a projection reaching that render's border
+  is not measured and the candidate is dropped). GOAT-bench measures object coverage on
+  voxelised point clouds instead of pixels. A is the surface area in m^2 of the object's
+  3-D box without its floor face (GOAT-bench: the area of the object's point cloud; the
+  kit's objects are boxes or meshes with a box extent, so the box stands in for it).
+  Image size: GOAT-bench renders 512 x 512; the kit renders 128 x 128, the same factor 4
+  as its 160 x 120 agent camera against habitat's 640 x 480. Both coverages are shares of
+  pixels, so the rule's numbers carry over unchanged; only the pixel count behind them
+  shrinks (frame coverage 0.02 is 328 px here). The agent's own camera stays habitat IIN's
+  (:class:`~t2nav.worlds.config.WorldConfig`: 0.88 m, 79 deg, level). Statistics beside
+  v2's: ``data/episodes/goal_images_v3.md`` (``t2nav episodes stats``).
+  Version 2 (retired): heights U[0.8, 1.5] m, HFOV U[60, 120] deg (not whole), square sides
+  128-192 px, no pitch, cameras 0.5-3.0 m from the footprint with +-12 deg of yaw jitter,
+  kept if frame coverage in [0.04, 0.60], nothing cut off by the frame border (>= 0.95) and
+  at most 10% of the object's box hidden.
 - Starts: geodesic distance to the nearest view point in [2, 15] m (HM3D val episodes run
   about 1-20 m; houses here are 8-13 m across). A target distance is drawn uniformly in that
   range (clipped to the house's maximum) and the start is the free cell closest to it, so the

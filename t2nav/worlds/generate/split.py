@@ -62,8 +62,9 @@ def scene_episodes(spec, n_episodes: int, render, world_cfg=None, cfg=None):
     ----------
     spec : SceneSpec.
     n_episodes : episodes wanted (fewer if the house offers too few valid goals).
-    render : ``render(cam_xyz, yaw_rad, width, height, hfov_deg) -> (ids, depth)``, (H, W)
-        int instance ids and float metric depth.
+    render : ``render(cam_xyz, yaw_rad, width, height, hfov_deg, pitch=0.0, only=None) ->
+        (ids, depth)``, (H, W) int instance ids and float metric depth; with ``only`` an
+        object id, the (H, W) bool mask of that object drawn alone (:func:`default_renderer`).
     world_cfg, cfg : :class:`~t2nav.worlds.config.WorldConfig`, :class:`GenerateConfig`.
 
     Returns
@@ -152,15 +153,21 @@ def scene_episodes(spec, n_episodes: int, render, world_cfg=None, cfg=None):
 def default_renderer(spec, world_cfg=None):
     """Introduced in notebook 05.
 
-    ``render(cam, yaw, w, h, hfov) -> (ids, depth)`` through
+    ``render(cam, yaw, w, h, hfov, pitch=0.0, only=None) -> (ids, depth)`` through
     :meth:`t2nav.worlds.minihouse.MiniHouseWorld.render_view`, the path that renders goal
-    images at run time (MiniWorld is imported when the first scene is rendered)."""
+    images at run time; with ``only`` = an object id, the (h, w) bool mask of that object
+    drawn alone (:meth:`~t2nav.worlds.minihouse.MiniHouseWorld.render_object_mask`).
+    MiniWorld is imported when the first scene is rendered."""
     world = MiniHouseWorld(world_cfg)
     world.add_scene(spec)
 
-    def render(cam, yaw, w, h, hfov_deg):
+    def render(cam, yaw, w, h, hfov_deg, pitch=0.0, only=None):
+        if only is not None:
+            return world.render_object_mask(
+                only, cam, yaw, hfov_deg, (h, w), pitch_rad=pitch, scene_id=spec.scene_id
+            )
         _, depth, ids = world.render_view(
-            cam, yaw, hfov_deg=hfov_deg, size=(h, w), scene_id=spec.scene_id
+            cam, yaw, hfov_deg=hfov_deg, size=(h, w), scene_id=spec.scene_id, pitch_rad=pitch
         )
         return ids, depth
 

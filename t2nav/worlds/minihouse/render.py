@@ -79,6 +79,7 @@ class SceneRenderer:
         self._mesh_cache: dict = {}
         self.list_rgb = gl.glGenLists(2)
         self.list_ids = self.list_rgb + 1
+        self._object_lists: dict[int, int] = {}
         self._compile(gl)
 
     # --- build -----------------------------------------------------------------------------
@@ -185,18 +186,28 @@ class SceneRenderer:
         height: int,
         ids: bool = True,
         depth: bool = True,
+        pitch_rad: float = 0.0,
     ):
         """(rgb (H, W, 3) uint8, depth (H, W) float32 m or None, ids (H, W) int32 or None).
 
-        The camera sits at ``cam_xyz`` and looks along ``(-sin yaw, 0, -cos yaw)``.
+        The camera sits at ``cam_xyz`` and looks along ``(-sin yaw, 0, -cos yaw)``, tilted up
+        by ``pitch_rad`` (:func:`t2nav.core.frames.yaw_pitch_to_quaternion`'s convention).
         """
         with GL_LOCK:
-            return self._render(cam_xyz, yaw_rad, vfov_deg, width, height, ids, depth)
+            return self._render(cam_xyz, yaw_rad, vfov_deg, width, height, ids, depth, pitch_rad)
 
-    def _render(self, cam_xyz, yaw_rad, vfov_deg, width, height, ids, depth):
-        gl_context()
-        from pyglet import gl
+    def render_object(self, obj_id: int, cam_xyz, yaw_rad, vfov_deg, width, height, pitch_rad=0.0):
+        """(H, W) bool: the pixels of object ``obj_id`` drawn alone (nothing occludes it).
 
+        The object's full projection in this camera, for the goal images' object coverage.
+        """
+        with GL_LOCK:
+            return self._render_object(
+                int(obj_id), cam_xyz, yaw_rad, vfov_deg, width, height, pitch_rad
+            )
+
+    def _begin(self, gl, cam_xyz, yaw_rad, vfov_deg, width, height, pitch_rad):
+        """Bind the frame buffer of (width, height), clear it and load the camera matrices."""
         key = (int(width), int(height))
         fb = self._fbs.get(key)
         if fb is None:
@@ -220,7 +231,54 @@ class SceneRenderer:
         gl.glLoadIdentity()
         x, y, z = (float(v) for v in cam_xyz)
         h = heading_vector(yaw_rad)
-        gl.gluLookAt(x, y, z, x + h[0], y, z + h[2], 0.0, 1.0, 0.0)
+        if pitch_rad == 0.0:  # the agent's level camera, exactly as before pitch existed
+            gl.gluLookAt(x, y, z, x + h[0], y, z + h[2], 0.0, 1.0, 0.0)
+        else:
+            cp, sp = math.cos(pitch_rad), math.sin(pitch_rad)
+            fwd = (cp * h[0], sp, cp * h[2])
+            up = (-sp * h[0], cp, -sp * h[2])
+            gl.gluLookAt(x, y, z, x + fwd[0], y + fwd[1], z + fwd[2], *up)
+        return fb
+
+    def _render_object(self, obj_id, cam_xyz, yaw_rad, vfov_deg, width, height, pitch_rad):
+        gl_context()
+        from pyglet import gl
+
+        if obj_id not in self._object_lists:
+            self._object_lists[obj_id] = self._compile_object(gl, obj_id)
+        fb = self._begin(gl, cam_xyz, yaw_rad, vfov_deg, width, height, pitch_rad)
+        gl.glDisable(gl.GL_LIGHTING)
+        gl.glDisable(gl.GL_TEXTURE_2D)
+        gl.glShadeModel(gl.GL_FLAT)
+        gl.glCallList(self._object_lists[obj_id])
+        gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
+        ids_ptr = fb.ids.ctypes.data_as(POINTER(c_ubyte))
+        gl.glReadPixels(0, 0, fb.width, fb.height, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, ids_ptr)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
+        out = fb.ids[::-1].copy().view("<u4")[..., 0].astype(np.int64)
+        return out == obj_id
+
+    def _compile_object(self, gl, obj_id: int) -> int:
+        """A display list drawing only object ``obj_id`` in its id colour."""
+        o = self.spec.object(obj_id)
+        lst = gl.glGenLists(1)
+        gl.glNewList(lst, gl.GL_COMPILE)
+        gl.glColor4ub(obj_id & 255, (obj_id >> 8) & 255, (obj_id >> 16) & 255, 0)
+        self._push(gl, o)
+        if o["kind"] == "box":
+            draw_box(o)
+        else:
+            _, pos_only = self._tinted(o["mesh"], o["rgb"])
+            pos_only.draw(gl.GL_TRIANGLES)
+        gl.glPopMatrix()
+        gl.glEndList()
+        return lst
+
+    def _render(self, cam_xyz, yaw_rad, vfov_deg, width, height, ids, depth, pitch_rad=0.0):
+        gl_context()
+        from pyglet import gl
+
+        fb = self._begin(gl, cam_xyz, yaw_rad, vfov_deg, width, height, pitch_rad)
         gl.glCallList(self.list_rgb)
         gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
         w, h = fb.width, fb.height
@@ -266,6 +324,9 @@ class SceneRenderer:
         from pyglet import gl
 
         gl.glDeleteLists(self.list_rgb, 2)
+        for lst in self._object_lists.values():
+            gl.glDeleteLists(lst, 1)
+        self._object_lists.clear()
         for fb in self._fbs.values():
             fb.delete()
         self._fbs.clear()

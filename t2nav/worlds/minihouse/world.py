@@ -33,7 +33,8 @@ Conventions and choices
   constructor or to :meth:`reset`; failing that, from the shipped split whose content file
   holds the scene (``{episodes_root}/*/content/<scene>.json.gz``,
   :func:`t2nav.worlds.episodes.find_goal`). The goal image is
-  rendered from ``image_goals[goal_image_id]`` (camera position, rotation, hfov, size).
+  rendered from ``image_goals[goal_image_id]`` (camera position, rotation with its yaw and
+  pitch, hfov, size).
 - Geodesic distance: :class:`t2nav.worlds.geodesic.GeodesicMap` on
   ``SceneSpec.free_space(geodesic_cell_m, agent_radius_m)``, to the goal's view points; one
   field per goal, cached.
@@ -56,7 +57,7 @@ from typing import Any
 import numpy as np
 
 from t2nav.core.contracts import GoalImage, Observation
-from t2nav.core.frames import quaternion_to_yaw, vertical_fov_deg, wrap_angle
+from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw, vertical_fov_deg, wrap_angle
 from t2nav.worlds.config import MAX_CACHED_SCENES, WorldConfig
 from t2nav.worlds.episodes import episode_origin, episodes_root, find_goal, scene_basename
 from t2nav.worlds.minihouse.render import SceneRenderer
@@ -186,6 +187,7 @@ class MiniHouseWorld(PlanarAgent):
             hfov_deg=ig.hfov,
             size=(h, w),
             ids=self.render_ids,
+            pitch_rad=quaternion_to_pitch(ig.rotation),
         )
         self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
         return self._observe()
@@ -240,6 +242,7 @@ class MiniHouseWorld(PlanarAgent):
         size: tuple[int, int] | None = None,
         scene_id: str | None = None,
         ids: bool = True,
+        pitch_rad: float = 0.0,
     ):
         """Render from a *camera* pose (for goal images and view checks).
 
@@ -252,6 +255,7 @@ class MiniHouseWorld(PlanarAgent):
         size : (H, W) px; default the config's.
         scene_id : scene to render; default the current episode's.
         ids : render the instance-id pass (else ids is None).
+        pitch_rad : camera tilt, up positive (goal images; the agent's camera is level).
 
         Returns
         -------
@@ -265,10 +269,35 @@ class MiniHouseWorld(PlanarAgent):
         h, w = (cfg.height_px, cfg.width_px) if size is None else (int(size[0]), int(size[1]))
         hfov = cfg.hfov_deg if hfov_deg is None else float(hfov_deg)
         vfov = vertical_fov_deg(hfov, h, w)
-        rgb, depth, ids = st.renderer.render(position_xyz, float(yaw_rad), vfov, w, h, ids=ids)
+        rgb, depth, ids = st.renderer.render(
+            position_xyz, float(yaw_rad), vfov, w, h, ids=ids, pitch_rad=float(pitch_rad)
+        )
         valid = depth > 0
         depth = np.where(valid, np.clip(depth, cfg.depth_min_m, cfg.depth_max_m), 0.0)
         return rgb, depth.astype(np.float32), ids
+
+    def render_object_mask(
+        self,
+        obj_id: int,
+        position_xyz,
+        yaw_rad: float,
+        hfov_deg: float,
+        size,
+        pitch_rad=0.0,
+        scene_id: str | None = None,
+    ) -> np.ndarray:
+        """(H, W) bool: object ``obj_id`` drawn alone from a camera pose (its full projection).
+
+        Same camera arguments as :meth:`render_view`; used for goal images' object coverage.
+        """
+        st = self._scenes.state(scene_id, self._state) if scene_id is not None else self._state
+        if st is None:
+            raise RuntimeError("render_object_mask: no scene (pass scene_id or reset an episode)")
+        h, w = int(size[0]), int(size[1])
+        vfov = vertical_fov_deg(float(hfov_deg), h, w)
+        return st.renderer.render_object(
+            obj_id, position_xyz, float(yaw_rad), vfov, w, h, pitch_rad
+        )
 
     def render_agent_view(
         self, position_xyz, yaw_rad: float, scene_id: str | None = None, ids: bool = True

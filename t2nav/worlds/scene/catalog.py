@@ -3,7 +3,9 @@
 Version 2 (:data:`SCENE_VERSION`) adds household furniture built from box primitives (beds,
 couches, TVs: :mod:`t2nav.worlds.scene.primitives`), restricts goals to
 :data:`GOAL_CATEGORIES` (HM3D's InstanceImageNav goal categories) and tints ball meshes by
-the palette like every other object.
+the palette like every other object. Version 3 keeps version 2's houses (the same layout for
+the same seed) and changes only the goal images: GOAT-bench's InstanceImageNav rules, with pitch
+(:mod:`t2nav.worlds.generate`).
 
 Mesh extents are tabulated (:data:`MESH_EXTENTS`, as MiniWorld 2.1 centres the OBJ files) so
 that generation does not need MiniWorld; a test checks the table against the files.
@@ -33,7 +35,7 @@ __all__ = [
     "round_mm",
 ]
 
-SCENE_VERSION = 2
+SCENE_VERSION = 3
 
 #: Local extents ``(xmin, xmax, ymax, zmin, zmax)`` of MiniWorld 2.1's OBJ meshes after its
 #: own centring (``ObjMesh``: y from 0, x/z about the centre of min and a face-wise max).
