@@ -19,7 +19,7 @@ Choices
   ids are in the goal's ``lookalike_ids``): only the surroundings (room, neighbouring objects)
   tell the goal from its twin. Episodes cycle over a house's goals, two look-alike goals of
   five make 4 of 10 episodes, so the design share is 40%. Measured shares of the shipped
-  splits: ci 6/12, val 101/240 (42.1%), train 160/400 (40.0%); tests require at least a
+  splits: ci 6/12, val 100/240 (41.7%; v2 101/240), train 160/400 (40.0%); tests require at least a
   third on val and train.
 - Neighbours: a goal image is kept only if it also shows a neighbour, another instance
   that is neither the goal nor one of its look-alikes, over at least 0.5% of its pixels
