@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from t2nav.core.contracts import Action, World
-from t2nav.core.frames import quaternion_to_yaw, wrap_angle
+from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw, wrap_angle
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.episodes import load_split
 
@@ -57,9 +57,10 @@ def _minihouse(tmp_path_factory) -> Case:
     w = MiniHouseWorld(CONFIG, dataset=ds)
 
     def render(ig):
-        rgb, depth, ids = w.render_view(ig.position, quaternion_to_yaw(ig.rotation),
-                                        hfov_deg=ig.hfov, size=ig.image_dimensions)  # fmt: skip
-        return rgb, depth, ids
+        yaw, pitch = quaternion_to_yaw(ig.rotation), quaternion_to_pitch(ig.rotation)
+        return w.render_view(
+            ig.position, yaw, hfov_deg=ig.hfov, size=ig.image_dimensions, pitch_rad=pitch
+        )
 
     return Case("minihouse", w, list(ds.episodes), ds.goal_of, render)
 
