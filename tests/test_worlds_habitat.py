@@ -304,7 +304,7 @@ def test_stand_in_profile_sliding_and_depth(stand_in):
         world = make(prof)
         obs = world.reset(ds.episodes[0])
         sim_cfg = world._sim.cfg.sim_cfg
-        assert sim_cfg.allow_sliding is prof.allow_sliding is False
+        assert sim_cfg.allow_sliding is prof.allow_sliding is (name == "unigoal")
         agent_cfg = world._sim.agent.agent_config
         assert agent_cfg.radius == prof.agent_radius_m
         assert agent_cfg.action_space["turn_left"].args[1].amount == prof.turn_angle_deg

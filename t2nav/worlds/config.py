@@ -32,7 +32,8 @@ class WorldConfig:
     sliding        on           off                     habitat-sim's own default is on
     ============== ============ ======================= =================================
 
-    :data:`UNIGOAL` holds the paper's baseline settings and :data:`PROFILES` all three;
+    :data:`UNIGOAL` holds the paper's baseline settings (sliding on, as UniGoal runs) and
+    :data:`PROFILES` all three;
     :meth:`profile` returns one by name.
 
     ``allow_sliding``: a blocked forward move advances to the contact point and then slides
@@ -121,10 +122,13 @@ HABITAT_IIN = WorldConfig(
     allow_sliding=False,
 )
 
-#: UniGoal, the paper's baseline, as its instance-image-nav YAML sets it: RGB-D 480 x 640
-#: (portrait: 480 wide, 640 tall) at HFOV 79 deg, camera 0.88 m, radius 0.10 m, forward
-#: 0.25 m, turn 15 deg, 1000 steps (plus a 1000 s wall-clock limit the kit does not impose),
-#: depth up to 30 m. Sliding is not set there and stays habitat-lab's benchmark value (off).
+#: UniGoal, the paper's baseline, as it runs instance-image nav: its task file
+#: ``configs/tasks/instance_imagenav.yaml`` with the values ``src/envs/__init__.py`` overrides
+#: from ``configs/config_habitat.yaml``: RGB-D 480 x 640 (portrait: 480 wide, 640 tall) at HFOV
+#: 79 deg, sensors and agent 0.88 m high, radius 0.10 m, forward 0.25 m, depth 0-30 m, turn
+#: 15 deg (config_habitat.yaml lists ``turn_angle`` twice, 30 then 15, and YAML keeps the last),
+#: 1000 steps (plus a 1000 s wall-clock limit the kit does not impose). Sliding is on: the
+#: task file sets ``allow_sliding: True`` and nothing overrides it (Mod-IIN and IEVE slide too).
 #: ``t2nav reproduce --dataset hm3d`` uses this profile: the paper's T^2-Nav runs on UniGoal,
 #: so its Table I numbers come from UniGoal's embodiment, not habitat-lab's benchmark.
 UNIGOAL = WorldConfig(
@@ -139,7 +143,7 @@ UNIGOAL = WorldConfig(
     max_steps=1000,
     depth_min_m=0.0,
     depth_max_m=30.0,
-    allow_sliding=False,
+    allow_sliding=True,
 )
 
 #: The named profiles (``WorldConfig.profile(name)``); "embedded" is ``WorldConfig()``.

@@ -121,7 +121,7 @@ class HabitatWorld:
         sim_cfg.scene_dataset_config_file = self._dataset_config(episode)
         sim_cfg.gpu_device_id = 0 if has_gpu() else -1
         sim_cfg.enable_physics = False
-        sim_cfg.allow_sliding = bool(c.allow_sliding)  # off in both HM3D profiles
+        sim_cfg.allow_sliding = bool(c.allow_sliding)  # unigoal: on, habitat: off
         hw = (c.height_px, c.width_px)
         st = hs.SensorType
         agent_cfg = hs.agent.AgentConfiguration(
