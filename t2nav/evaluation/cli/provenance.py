@@ -15,7 +15,10 @@ beside each result file of an embedded run folder from the job that reruns it, r
 whose lines' ``config_hash`` that job does not reproduce (run folders made before the YAML
 existed, e.g. at a re-ship).
 ``list`` prints the run folders under ``--root`` whose lines are of the current schema, one a
-line, and on stderr why the others are left out (CI's ``.ci/provenance.sh`` uses it).
+line, and on stderr why the others are left out (CI's ``.ci/provenance.sh`` uses it). Only a
+folder without result files, or one wholly of another schema, is left out; a run it cannot
+read (a malformed line, a torn last line, a missing field, mixed configurations) makes it exit
+1 naming the file, line and field.
 
 Introduced in notebook 06.
 """
@@ -23,13 +26,14 @@ Introduced in notebook 06.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import check_tables
-from t2nav.evaluation.runs.files import read_results
 from t2nav.evaluation.runs.folders import load_perceptions
+from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION
 from t2nav.evaluation.runs.provenance import (
     Rerunner,
     check_commits,
@@ -39,30 +43,103 @@ from t2nav.evaluation.runs.provenance import (
 from t2nav.evaluation.runs.resolved import write_resolved
 
 
+def file_problems(path: Path) -> tuple[set, list[str]]:
+    """``(schemas its lines declare, problems)`` of one result file, every line checked.
+
+    A problem names the file, the line and the field: a line that is not JSON or not an
+    object, a field missing or unknown to this schema (lines of the current schema only), or
+    a torn (unterminated) last line, which :func:`read_results` would drop silently.
+
+    Introduced in notebook 06.
+    """
+    data = path.read_bytes()
+    raws = data.split(b"\n")
+    problems = []
+    if raws[-1].strip():
+        problems.append(f"{path}: line {len(raws)} has no newline (a torn write)")
+    schemas = set()
+    for i, raw in enumerate(raws[:-1], start=1):
+        if not raw.strip():
+            continue
+        try:
+            line = json.loads(raw.decode("utf-8"))
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            problems.append(f"{path}: line {i} is not valid JSON ({exc})")
+            continue
+        if not isinstance(line, dict):
+            problems.append(f"{path}: line {i} is a {type(line).__name__}, not an object")
+            continue
+        schemas.add(line.get("schema"))
+        if line.get("schema") != SCHEMA_VERSION:
+            continue
+        for field in FIELDS:
+            if field not in line:
+                problems.append(f"{path}: line {i}: field {field!r} is missing")
+        for field in sorted(set(line) - set(FIELDS)):
+            problems.append(f"{path}: line {i}: field {field!r} is not of schema {SCHEMA_VERSION}")
+    return schemas, problems
+
+
+class UnreadableRuns(ValueError):
+    """Run folders under a root that hold result files the kit cannot read (``.problems``).
+
+    Introduced in notebook 06.
+    """
+
+    def __init__(self, problems: list[str]):
+        super().__init__("unreadable result files: " + "; ".join(problems))
+        self.problems = problems
+
+
 def current_runs(root: str | Path) -> tuple[list[Path], list[str]]:
     """``(run folders of the current schema, reasons the other folders are left out)``.
 
     A run folder is a child of ``root`` holding ``<perception>/<config>.jsonl`` or
-    ``<config>.jsonl`` files.
+    ``<config>.jsonl`` files. A folder is left out only when it has no result file or when
+    every line of every file is a well-formed line of one other schema (results awaiting a
+    re-ship); anything else that does not read is an error, never a skip.
+
+    Raises
+    ------
+    UnreadableRuns
+        If a run holds a malformed line (names file, line and field), a torn last line, lines
+        of several schemas, or files :func:`load_perceptions` refuses.
 
     Introduced in notebook 06.
     """
-    good, why = [], []
+    good, why, bad = [], [], []
     root = Path(root)
     for run in sorted(p for p in root.iterdir() if p.is_dir()) if root.is_dir() else []:
         files = sorted(run.glob("*.jsonl")) + sorted(run.glob("*/*.jsonl"))
         if not files:
             why.append(f"{run}: no result files")
             continue
-        try:
-            for path in files:
-                read_results(path)
-        except ValueError as exc:
-            why.append(str(exc))
+        schemas, problems = set(), []
+        for path in files:
+            s, p = file_problems(path)
+            schemas |= s
+            problems += p
+        if not problems and len(schemas) == 1 and SCHEMA_VERSION not in schemas:
+            why.append(
+                f"{files[0]}: line 1: field 'schema' is {next(iter(schemas))!r}; this"
+                f" kit reads result lines of schema {SCHEMA_VERSION} (rerun to regenerate)"
+            )
+            continue
+        if len(schemas) > 1:
+            problems.append(f"{run}: field 'schema' has several values {sorted(map(str, schemas))}")
+        if not problems:
+            try:
+                load_perceptions(run)
+            except ValueError as exc:
+                problems.append(str(exc))
+        if problems:
+            bad += problems
             continue
         good.append(run)
     if not root.is_dir():
         why.append(f"{root}: not a folder")
+    if bad:
+        raise UnreadableRuns(bad)
     return good, why
 
 
@@ -79,10 +156,17 @@ def check_run(
     Raises
     ------
     ValueError
-        If ``run_dir`` holds no result lines (or lines of another schema).
+        If ``run_dir`` holds no result lines (or lines of another schema);
+        :class:`UnreadableRuns` if a file has a malformed or torn line (:func:`file_problems`).
 
     Introduced in notebook 06.
     """
+    run_dir = Path(run_dir)
+    unread = []
+    for path in sorted(run_dir.glob("*.jsonl")) + sorted(run_dir.glob("*/*.jsonl")):
+        unread += file_problems(path)[1]
+    if unread:
+        raise UnreadableRuns(unread)
     runs = load_perceptions(run_dir)
     if not runs:
         raise ValueError(f"{run_dir}: no <perception>/<config>.jsonl result files")
@@ -137,7 +221,13 @@ def main(argv: list[str]) -> int:
     ls.add_argument("--root", default=str(DATA_DIR / "results"))
     args = p.parse_args(argv)
     if args.command == "list":
-        good, why = current_runs(args.root)
+        try:
+            good, why = current_runs(args.root)
+        except UnreadableRuns as exc:
+            for line in exc.problems:
+                print(f"unreadable: {line}", file=sys.stderr)
+            print("t2nav provenance: result files that cannot be read (above)", file=sys.stderr)
+            return 1
         for reason in why:
             print(f"left out: {reason}", file=sys.stderr)
         for run in good:
