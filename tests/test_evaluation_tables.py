@@ -98,18 +98,42 @@ def test_table_two_cells():
         "full": _lines("full", [1, 1, 1, 1], [0.75] * 4),
     }
     t = table_two(runs, n_resamples=200)
-    assert t.columns[3:8] == ["N (oracle)", "SR (oracle)", "SPL (oracle)", "ΔSR (oracle)",
-                              "ΔSPL (oracle)"]  # fmt: skip
+    assert t.columns[3:11] == [
+        "N (oracle)",
+        "Houses (oracle)",
+        "SR (oracle)",
+        "SPL (oracle)",
+        "ΔSR (oracle)",
+        "ΔSR ep. (oracle)",
+        "ΔSPL (oracle)",
+        "ΔSPL ep. (oracle)",
+    ]
     md = t.to_markdown()
     rows = {r[0]: r for r in t.rows}
     assert rows["Baseline (UniGoal)"][1:] == [
-        "66.16", "24.83", "4", "100.0 [100.0, 100.0]", "50.0 [50.0, 50.0]", "–", "–",
-    ]  # fmt: skip
+        "66.16",
+        "24.83",
+        "4",
+        "1",
+        "100.0 [100.0, 100.0]",
+        "50.0 [50.0, 50.0]",
+        "–",
+        "–",
+        "–",
+        "–",
+    ]
     assert rows["T²-Nav (TeRM + TSLC)"][3:] == [
-        "4", "100.0 [100.0, 100.0]", "75.0 [75.0, 75.0]", "+0.0 [+0.0, +0.0]",
+        "4",
+        "1",
+        "100.0 [100.0, 100.0]",
+        "75.0 [75.0, 75.0]",
+        "+0.0 [+0.0, +0.0]",
+        "[+0.0, +0.0]",
         "+25.0 [+25.0, +25.0]",
-    ]  # fmt: skip
-    assert rows["Baseline + TeRM (printed 'w/o TeRM')"][3:5] == ["0", "not run"]
+        "[+25.0, +25.0]",
+    ]
+    assert rows["Baseline + TeRM (printed 'w/o TeRM')"][3:6] == ["0", "–", "not run"]
+    assert "resamples houses (scene_id)" in md
     assert "baseline + TeRM and baseline + TSLC" in md
 
 
@@ -121,10 +145,10 @@ def test_table_two_puts_both_perceptions_side_by_side():
                     "full": _lines("full", [0, 0, 0, 0], [0.0] * 4, "learned")},
     }  # fmt: skip
     t = table_two(runs, n_resamples=200)
-    assert t.columns[3] == "N (learned)" and t.columns[8] == "N (oracle)"  # learned first
+    assert t.columns[3] == "N (learned)" and t.columns[11] == "N (oracle)"  # learned first
     full = next(r for r in t.rows if r[0].startswith("T²-Nav"))
-    assert full[4] == "0.0 [0.0, 0.0]" and full[9] == "75.0 [25.0, 100.0]"
-    assert full[6].startswith("-25.0 [") and full[11].startswith("+25.0 [")
+    assert full[5] == "0.0 [0.0, 0.0]" and full[13] == "75.0 [25.0, 100.0]"
+    assert full[7].startswith("-25.0 [") and full[15].startswith("+25.0 [")
     with pytest.raises(ValueError, match="differ in perception"):
         table_two({"baseline": runs["oracle"]["baseline"], "full": runs["learned"]["full"]})
 
@@ -170,9 +194,14 @@ def test_module_effects_subsets():
         ln["lookalike"] = True
     t = module_effects({"baseline": base, "tslc": tslc}, n_resamples=200)
     rows = {r[3]: r for r in t.rows}
-    assert rows["true loop (run without)"][4:6] == ["1", "+100.0 [+100.0, +100.0]"]
-    assert rows["no true loop"][4:6] == ["3", "+0.0 [+0.0, +0.0]"]
-    assert rows["look-alike distractor"][4:6] == ["1", "+0.0 [+0.0, +0.0]"]
+    assert rows["true loop (run without)"][4:8] == [
+        "1",
+        "1",
+        "+100.0 [+100.0, +100.0]",
+        "[+100.0, +100.0]",
+    ]
+    assert rows["no true loop"][4:7] == ["3", "1", "+0.0 [+0.0, +0.0]"]
+    assert rows["look-alike distractor"][4:7] == ["1", "1", "+0.0 [+0.0, +0.0]"]
     assert rows["no look-alike"][4] == "3" and rows["no look-alike"][0] == "oracle"
     tslc[0].update(loop_detections=2, loop_detections_true=1)
     base[2]["loop_true_events"] = 1
@@ -188,7 +217,7 @@ def test_write_and_load(tmp_path):
                 w.write(ln)
     paths = write_tables(tmp_path, tmp_path / "out", n_resamples=100)
     assert sorted(p.name for p in paths) == sorted(
-        [f"{t}.{e}" for t in ("module_effects", "stops_loops", "table1", "table2")
+        [f"{t}.{e}" for t in ("module_effects", "power", "stops_loops", "table1", "table2")
          for e in ("md", "tex", "json")] + ["params.json"]
     )  # fmt: skip
     doc = json.loads((tmp_path / "out" / "table2.json").read_text())
@@ -234,3 +263,28 @@ def test_run_folder_layout_by_perception(tmp_path):
         w.write(_lines("full", [1], [0.5])[0])
     with pytest.raises(ValueError, match="holds both"):
         load_perceptions(tmp_path)
+
+
+def test_table_one_success_distance_and_pre_explored_columns():
+    from t2nav.evaluation.reporting.cited import TABLE1_LATER, episodes_implied
+
+    runs = {"baseline": _lines("baseline", [1, 0], [0.5, 0.0])}
+    t = table_one(runs, n_resamples=50)
+    assert t.columns[-3:] == ["Success at", "Pre-explored", "Source"]
+    rows = {r[0]: r for r in t.rows}
+    assert rows["MG-Nav"][3:5] == ["78.5", "59.3"] and rows["MG-Nav"][-3:-1] == ["1.0 m", "yes"]
+    assert rows["MG-Nav"][-1].startswith("reported by MG-Nav")
+    assert [(r.method, r.sr, r.spl) for r in TABLE1_LATER] == [
+        ("BSC-Nav", 71.4, 57.2),
+        ("GaussNav", 72.5, 57.8),
+        ("MG-Nav", 78.5, 59.3),
+    ]
+    assert rows["IEVE"][3:5] == ["70.2", "25.2"] and rows["IEVE"][-3:-1] == ["0.2 m", "no"]
+    assert rows["Mod-IIN"][-3] == "0.1 m" and rows["UniGoal"][-3:-1] == ["1.0 m", "no"]
+    assert rows["GOAT"][-3:-1] == ["–", "–"]  # protocol not checked: said, not guessed
+    kit = rows["Baseline (UniGoal-like), this kit, oracle perception"]
+    assert kit[-3:-1] == ["1.0 m", "no"]
+    assert sum(r[0] == "IEVE" for r in t.rows) == 1
+    # the paper's Table II rates are not whole numbers of its 200 episodes
+    assert episodes_implied(75.62) == pytest.approx(151.24)
+    assert episodes_implied(66.16) == pytest.approx(132.32)

@@ -6,7 +6,8 @@ Example::
 
 reads ``<results>/<perception>/<config>.jsonl`` (or a flat ``<results>/<config>.jsonl``) for
 baseline, term, tslc and full (those present) and writes ``table1``, ``table2``,
-``stops_loops`` and ``module_effects`` as ``.md``, ``.tex`` and ``.json``, and ``params.json``.
+``stops_loops``, ``module_effects`` and ``power`` as ``.md``, ``.tex`` and ``.json``, and
+``params.json``.
 ``--perception oracle|learned|both`` (default both: those present) picks the runs.
 
 Introduced in notebook 06.

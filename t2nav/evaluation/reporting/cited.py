@@ -2,7 +2,21 @@
 
 Table I of the paper lists other methods' results on HM3D instance-image navigation as each
 method's own publication reported them; the kit cites them with that mark and never presents
-them as reproduced. Table II is the paper's ablation on 200 HM3D episodes.
+them as reproduced. :data:`TABLE1_LATER` adds newer HM3D results as MG-Nav's Table 1 collects
+them (arXiv 2511.22609). Table II is the paper's ablation on 200 HM3D episodes.
+
+Two columns say what a cited number measured. **Success distance**: habitat-lab's
+InstanceImageNav benchmark (Krantz et al.) and Mod-IIN score success within 0.1 m of a view
+point, IEVE sets none and so gets habitat-lab's default success measure, 0.2 m, and UniGoal,
+T²-Nav and the rows MG-Nav collects (its protocol: HM3D IIN v3 val, 1000 episodes, 500 steps)
+use 1.0 m; "–" where the kit has not checked the method's protocol. SR is comparable only at
+the same distance. **Pre-explored**: BSC-Nav, GaussNav and MG-Nav build their scene memory
+before the episode starts, so their SPL (and SR) are not comparable with online agents such as
+UniGoal and T²-Nav, which see each house for the first time in the episode.
+
+Errata of the paper's Table II kept visible in the README: its values are not proportions of
+its 200 episodes (75.62% of 200 is 151.24 episodes, 66.16% is 132.32), so they cannot be the
+SR of one run of 200 episodes (:func:`episodes_implied`).
 
 Table II label problem (kept visible in every output): the paper prints its rows as
 "w/o TeRM" = 74.99 / 28.28 and "w/o TSLC" = 72.22 / 25.48, but its text says that *adding*
@@ -30,24 +44,51 @@ class CitedRow:
     """
 
     method: str
-    training_free: bool
+    training_free: bool | None  # None: not checked
     inputs: str
     sr: float
     spl: float
+    success_distance_m: float | None = None  # None: the method's protocol is not checked
+    pre_explored: bool | None = False  # scene memory built before the episode; None: unknown
+    source: str = "reported by the paper (HM3D)"
 
 
 #: The paper's Table I, HM3D instance-image navigation, as printed (percent).
+#: Success distances (paper and reference code): habitat-lab's benchmark and Mod-IIN 0.1 m,
+#: IEVE habitat-lab's default 0.2 m, UniGoal / T²-Nav and MG-Nav's protocol 1.0 m.
 TABLE1_CITED: tuple[CitedRow, ...] = (
-    CitedRow("Krantz et al.", False, "RGBD++", 8.3, 3.5),
-    CitedRow("ZSON", False, "RGB+", 14.6, 7.3),
-    CitedRow("OVRL-v2", False, "RGB++", 24.8, 11.8),
-    CitedRow("IEVE", False, "RGBD++", 70.2, 25.2),
-    CitedRow("PSL", False, "RGB-", 23.0, 11.4),
-    CitedRow("GOAT", False, "RGBD", 37.4, 16.1),
-    CitedRow("Mod-IIN", True, "RGBD++", 56.1, 23.3),
-    CitedRow("UniGoal", True, "RGBD+", 60.2, 23.7),
-    CitedRow("T²-Nav", True, "RGBD++", 72.6, 27.8),
+    CitedRow("Krantz et al.", False, "RGBD++", 8.3, 3.5, 0.1),
+    CitedRow("ZSON", False, "RGB+", 14.6, 7.3, None),
+    CitedRow("OVRL-v2", False, "RGB++", 24.8, 11.8, None),
+    CitedRow("IEVE", False, "RGBD++", 70.2, 25.2, 0.2),
+    CitedRow("PSL", False, "RGB-", 23.0, 11.4, None),
+    CitedRow("GOAT", False, "RGBD", 37.4, 16.1, None, None),
+    CitedRow("Mod-IIN", True, "RGBD++", 56.1, 23.3, 0.1),
+    CitedRow("UniGoal", True, "RGBD+", 60.2, 23.7, 1.0),
+    CitedRow("T²-Nav", True, "RGBD++", 72.6, 27.8, 1.0),
 )
+
+#: Newer HM3D IIN results as MG-Nav's Table 1 collects them (arXiv 2511.22609; HM3D IIN v3 val,
+#: 1000 episodes, success within 1.0 m, 500 steps). All three build their scene memory before
+#: the episode. IEVE (70.2 / 25.2) is in that table too and already in :data:`TABLE1_CITED`.
+TABLE1_LATER: tuple[CitedRow, ...] = tuple(
+    CitedRow(m, None, "–", sr, spl, 1.0, True, "reported by MG-Nav, Table 1 (HM3D v3)")
+    for m, sr, spl in (
+        ("BSC-Nav", 71.4, 57.2),
+        ("GaussNav", 72.5, 57.8),
+        ("MG-Nav", 78.5, 59.3),
+    )
+)
+
+
+def episodes_implied(percent: float, n_episodes: int = 200) -> float:
+    """How many of ``n_episodes`` a rate of ``percent`` is (75.62% of 200 = 151.24).
+
+    A rate measured on one run of ``n_episodes`` must give a whole number.
+
+    Introduced in notebook 06.
+    """
+    return percent * n_episodes / 100.0
 
 
 @dataclass(frozen=True)
@@ -103,7 +144,11 @@ TABLE2_LABEL_NOTE = (
 
 #: Note printed under every Table I the kit writes.
 TABLE1_CITED_NOTE = (
-    "Rows marked 'reported by the paper' are copied from the paper's Table I (HM3D, Habitat);"
-    " the kit did not run them. The paper states success within 1.0 m for its own numbers;"
-    " the cited methods' numbers come from their own publications and protocols."
+    "Rows marked 'reported by the paper' are copied from the paper's Table I (HM3D, Habitat),"
+    " rows marked 'reported by MG-Nav' from MG-Nav's Table 1 (arXiv 2511.22609, HM3D IIN v3"
+    " val, 1000 episodes, 500 steps); the kit did not run them. 'Success at' is the success"
+    " distance of each method's protocol (– where the kit has not checked it): compare SR only"
+    " at the same distance. 'Pre-explored' methods (BSC-Nav, GaussNav, MG-Nav) build their"
+    " scene memory before the episode, so their SR and SPL are not comparable with online"
+    " agents such as UniGoal and T²-Nav."
 )

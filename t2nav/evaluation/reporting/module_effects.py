@@ -20,7 +20,7 @@ Introduced in notebook 06.
 
 from __future__ import annotations
 
-from t2nav.evaluation.reporting.stats import paired_difference
+from t2nav.evaluation.reporting.stats import clustered_difference
 from t2nav.evaluation.reporting.stops_loops import loop_scores
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import by_perception
@@ -58,11 +58,14 @@ def module_effects(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
     ----------
     runs : {perception: {config: result lines}} or one run's {config: result lines}
 
-    Differences are paired by episode, in percent points, with 95% bootstrap intervals.
+    Differences are paired by episode, in percent points, with 95% bootstrap intervals that
+    resample the subset's houses (:func:`~t2nav.evaluation.reporting.stats.clustered_difference`)
+    and, beside them, the episode-level ones.
 
     Introduced in notebook 06.
     """
-    cols = ["Perception", "Module", "Comparison", "Episodes", "N", "ΔSR@1.0m", "ΔSPL@1.0m"]
+    cols = ["Perception", "Module", "Comparison", "Episodes", "N", "Houses"]
+    cols += ["ΔSR@1.0m", "ΔSR ep.", "ΔSPL@1.0m", "ΔSPL ep."]
     rows = []
     for perception, p_runs in by_perception(runs).items():
         for module, a, b in MODULE_PAIRS:
@@ -72,21 +75,23 @@ def module_effects(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
             by_a = {line_key(ln): ln for ln in p_runs[a] if line_key(ln) in by_b}
             for name, subset in episode_groups([by_b[k] for k in by_a]):
                 la = [ln for k, ln in by_a.items() if k in subset]
-                head = [perception, module, f"{a} − {b}", name, str(len(la))]
+                houses = str(len({ln["scene_id"] for ln in la}))
+                head = [perception, module, f"{a} − {b}", name, str(len(la)), houses]
                 if not la:
-                    rows.append(head + ["–", "–"])
+                    rows.append(head + ["–"] * 4)
                     continue
-                kw = {"n_resamples": n_resamples, "seed": seed}
-                dsr = paired_difference(la, p_runs[b], "success_1m", **kw)
-                dspl = paired_difference(la, p_runs[b], "spl_1m", **kw)
-                rows.append(head + [dsr.signed(), dspl.signed()])
+                for field in ("success_1m", "spl_1m"):
+                    d = clustered_difference(la, p_runs[b], field, 0.95, n_resamples, seed)
+                    head += [d.houses.signed(), d.episodes.interval()]
+                rows.append(head)
     notes = [
         "Paired differences (percent points) on the same episodes, 95% percentile-bootstrap"
-        f" intervals ({n_resamples} resamples, seed {seed}). Subsets are fixed before looking at"
-        " outcomes: whether the episode has a look-alike distractor (same category, mesh and"
-        " colour as the goal), and whether the run without the module made a true loop (a"
-        " return to within 1.0 m of a place visited at least 30 steps earlier after being more"
-        " than 2.0 m away, from the world positions)."
+        f" intervals ({n_resamples} resamples, seed {seed}) that resample the subset's houses"
+        " (keeping each house's episodes and pairing); 'ep.' resamples episodes. Subsets are"
+        " fixed before looking at outcomes: whether the episode has a look-alike distractor"
+        " (same category, mesh and colour as the goal), and whether the run without the"
+        " module made a true loop (a return to within 1.0 m of a place visited at least 30"
+        " steps earlier after being more than 2.0 m away, from the world positions)."
     ]
     pr = []
     for perception, p_runs in by_perception(runs).items():
@@ -103,5 +108,5 @@ def module_effects(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
     if pr:
         notes.append("TSLC's loop detections against the true loops: " + "; ".join(pr) + ".")
     return Table(
-        cols, rows, "Where TeRM and TSLC help or hurt (kit runs only)", notes, align="llllrrr"
+        cols, rows, "Where TeRM and TSLC help or hurt (kit runs only)", notes, align="llllrrrrrr"
     )

@@ -6,12 +6,15 @@
 - **Table II** lists the four configurations (baseline, +TeRM, +TSLC, full): the paper's
   numbers (rows mapped as explained in :mod:`t2nav.evaluation.reporting.cited`) beside the
   kit's under
-  both perceptions side by side (learned, then oracle), with N, 95% percentile-bootstrap
-  intervals for SR and SPL at 1.0 m and the kit's paired difference to its own baseline
-  under the same perception.
+  both perceptions side by side (learned, then oracle), with N and the number of houses, 95%
+  percentile-bootstrap intervals for SR and SPL at 1.0 m and the kit's paired difference to
+  its own baseline under the same perception: its interval resamples houses
+  (:func:`~t2nav.evaluation.reporting.stats.clustered_difference`), the episode-level one
+  stands beside it.
 - Stop kinds, the 0.1 m metrics and loop-detection precision / recall per configuration are
   :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
-  :mod:`t2nav.evaluation.reporting.module_effects`.
+  :mod:`t2nav.evaluation.reporting.module_effects`; what the split can resolve (smallest
+  detectable Δ at 80% power) is :mod:`t2nav.evaluation.reporting.power`.
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
@@ -32,11 +35,13 @@ from typing import Any
 from t2nav.evaluation.reporting.cited import (
     TABLE1_CITED,
     TABLE1_CITED_NOTE,
+    TABLE1_LATER,
     TABLE2_LABEL_NOTE,
     TABLE2_PAPER,
 )
 from t2nav.evaluation.reporting.module_effects import module_effects
-from t2nav.evaluation.reporting.stats import paired_difference, summarize
+from t2nav.evaluation.reporting.power import power_table
+from t2nav.evaluation.reporting.stats import clustered_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import CONFIGS, by_perception, load_perceptions, load_runs
@@ -88,24 +93,21 @@ def table_one(
         "SR@0.1m",
         "SPL@0.1m",
         "N",
+        "Success at",
+        "Pre-explored",
         "Source",
     ]
+    marks = {True: "✓", False: "✗", None: "–"}
     rows = []
-    for r in TABLE1_CITED:
+    for r in (*TABLE1_CITED, *TABLE1_LATER):
+        dist = "–" if r.success_distance_m is None else f"{r.success_distance_m:.1f} m"
+        yes_no = {True: "yes", False: "no", None: "–"}[r.pre_explored]
         rows.append(
-            [
-                r.method,
-                "✓" if r.training_free else "✗",
-                r.inputs,
-                f"{r.sr:.1f}",
-                f"{r.spl:.1f}",
-                "–",
-                "–",
-                "–",
-                "reported by the paper (HM3D)",
-            ]
+            [r.method, marks[r.training_free], r.inputs, f"{r.sr:.1f}", f"{r.spl:.1f}"]
+            + ["–", "–", "–", dist, yes_no, r.source]
         )
-    midrules = [6, len(rows)]  # supervised | training-free | this kit
+    # supervised | training-free | pre-explored (MG-Nav's collection) | this kit
+    midrules = [6, len(TABLE1_CITED), len(rows)]
     names = {"baseline": "Baseline (UniGoal-like), this kit", "full": "T²-Nav, this kit"}
     for perception, p_runs in by_perception(runs).items():
         for cfg in ("baseline", "full"):
@@ -122,6 +124,8 @@ def table_one(
                     c["success_0p1m"],
                     c["spl_0p1m"],
                     c["n"],
+                    "1.0 m",
+                    "no",
                     f"run by this kit ({_source(dataset, p_runs[cfg])})",
                 ]
             )
@@ -135,7 +139,7 @@ def table_one(
         " ids); they are not comparable number for number with the HM3D rows above.",
     ]
     caption = "Table I: instance-image navigation (SR / SPL, %)"
-    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrl", wide=True)
+    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrrcl", wide=True)
 
 
 def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
@@ -151,7 +155,8 @@ def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
     per = by_perception(runs)
     cols = ["Configuration", "Paper SR", "Paper SPL"]
     for p in per:
-        cols += [f"N ({p})", f"SR ({p})", f"SPL ({p})", f"ΔSR ({p})", f"ΔSPL ({p})"]
+        cols += [f"N ({p})", f"Houses ({p})", f"SR ({p})", f"SPL ({p})"]
+        cols += [f"ΔSR ({p})", f"ΔSR ep. ({p})", f"ΔSPL ({p})", f"ΔSPL ep. ({p})"]
     rows = []
     for paper in TABLE2_PAPER:
         label = paper.label
@@ -161,22 +166,27 @@ def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
         for p_runs in per.values():
             lines, base = p_runs.get(paper.config), p_runs.get("baseline")
             if lines is None:
-                row += ["0", "not run", "not run", "–", "–"]
+                row += ["0", "–", "not run", "not run", "–", "–", "–", "–"]
                 continue
             c = _kit_cells(lines, n_resamples, seed)
-            dsr_s = dspl_s = "–"
+            houses = str(len({ln["scene_id"] for ln in lines}))
+            deltas = ["–"] * 4
             if base is not None and paper.config != "baseline":
-                kw = {"n_resamples": n_resamples, "seed": seed}
-                dsr_s = paired_difference(lines, base, "success_1m", **kw).signed()
-                dspl_s = paired_difference(lines, base, "spl_1m", **kw).signed()
-            row += [c["n"], c["success_1m"], c["spl_1m"], dsr_s, dspl_s]
+                deltas = []
+                for field in ("success_1m", "spl_1m"):
+                    d = clustered_difference(lines, base, field, 0.95, n_resamples, seed)
+                    deltas += [d.houses.signed(), d.episodes.interval()]
+            row += [c["n"], houses, c["success_1m"], c["spl_1m"], *deltas]
         rows.append(row)
     notes = [
         TABLE2_LABEL_NOTE,
         "Paper: 200 HM3D episodes, success within 1.0 m, no intervals given. Kit: success"
-        " within 1.0 m, mean in percent with 95% percentile-bootstrap intervals"
+        " within 1.0 m, mean in percent with 95% percentile-bootstrap intervals over episodes"
         f" ({n_resamples} resamples, seed {seed}); Δ is the paired difference to the kit's"
-        " baseline with the same perception, on the same episodes.",
+        " baseline with the same perception, on the same episodes. Δ's interval resamples"
+        " houses (scene_id), keeping each house's episodes and their pairing, because houses"
+        " differ more than episodes of one house do; 'ep.' is the episode-level interval of"
+        " the same Δ, for comparison. Houses = the number of houses the episodes come from.",
         "Perception: learned = the kit's detector on RGB (the world renders no ids); oracle ="
         " exact masks and labels from the world's id pass (an upper bound).",
     ]
@@ -199,7 +209,7 @@ def write_tables(
     seed: int = 0,
     perceptions: Sequence[str] | None = None,
 ) -> list[Path]:
-    """Write Table I, Table II, ``stops_loops`` and ``module_effects`` to ``out_dir``.
+    """Write Table I, Table II, ``stops_loops``, ``module_effects`` and ``power`` to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
     for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
@@ -230,6 +240,8 @@ def write_tables(
     ]
     if any(len(r) > 1 for r in runs.values()):
         tables.append(("module_effects", module_effects(runs, n_resamples, seed)))
+    if any("baseline" in r and len(r) > 1 for r in runs.values()):
+        tables.append(("power", power_table(runs)))
     for name, table in tables:
         for ext, text in (
             ("md", table.to_markdown()),

@@ -9,6 +9,13 @@ Choices:
 - **Paired differences.** Two configurations run on the same episodes are compared by
   resampling episode indices jointly (:func:`paired_bootstrap_ci`), which is much tighter than
   two independent intervals because episode difficulty cancels.
+- **Houses as the unit** (:func:`cluster_bootstrap_ci`, :func:`clustered_difference`). A
+  split's episodes come in houses (``scene_id``; val: 24 houses of 10), and houses differ far
+  more than episodes of one house do, so episodes are not independent draws. The clustered
+  bootstrap resamples whole houses with replacement, keeping each house's episodes and their
+  pairing, and takes the resample's mean over all its episodes (total over total, so a house
+  counts by its number of episodes). It is the default of the kit's paired Δ in Table II and
+  ``module_effects``; the episode-level interval is printed beside it.
 - Rates and SPL are reported in percent, as in the paper's tables.
 
 Introduced in notebook 06.
@@ -96,6 +103,83 @@ def bootstrap_ci(
     return float(lo), float(hi)
 
 
+def cluster_totals(
+    values: np.ndarray, clusters: Sequence[Any], name: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per-cluster sums and counts of ``values``, clusters in order of first appearance.
+
+    Returns
+    -------
+    sums, counts : (k,) float arrays for the k distinct labels of ``clusters``
+
+    Introduced in notebook 06.
+    """
+    labels = list(clusters)
+    if len(labels) != values.size:
+        raise ValueError(f"{name}: {values.size} values but {len(labels)} cluster labels")
+    index: dict[Any, int] = {}
+    ids = np.array([index.setdefault(c, len(index)) for c in labels], dtype=np.int64)
+    sums = np.bincount(ids, weights=values, minlength=len(index))
+    counts = np.bincount(ids, minlength=len(index)).astype(np.float64)
+    return sums, counts
+
+
+def cluster_bootstrap_means(
+    values: Sequence[float],
+    clusters: Sequence[Any],
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> np.ndarray:
+    """Means of ``n_resamples`` resamples of whole clusters (with replacement).
+
+    Each resample draws as many clusters as there are, keeps every value of each drawn cluster
+    and returns the sum of the drawn values over their number.
+
+    Parameters
+    ----------
+    values : (n,) float
+    clusters : (n,) hashable labels, e.g. each episode's ``scene_id``
+    n_resamples : int
+    seed : int
+
+    Returns
+    -------
+    (n_resamples,) float
+
+    Introduced in notebook 06.
+    """
+    x = _as_array(values, "values")
+    if n_resamples < 1:
+        raise ValueError(f"n_resamples must be >= 1, got {n_resamples!r}")
+    sums, counts = cluster_totals(x, clusters, "clusters")
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, sums.size, size=(n_resamples, sums.size))
+    return sums[idx].sum(axis=1) / counts[idx].sum(axis=1)
+
+
+def cluster_bootstrap_ci(
+    values: Sequence[float],
+    clusters: Sequence[Any],
+    confidence: float = 0.95,
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> tuple[float, float]:
+    """Percentile interval of the mean of ``values`` from :func:`cluster_bootstrap_means`.
+
+    Returns
+    -------
+    (low, high) : floats in the units of ``values``
+
+    Introduced in notebook 06.
+    """
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    means = cluster_bootstrap_means(values, clusters, n_resamples=n_resamples, seed=seed)
+    alpha = (1.0 - confidence) / 2.0
+    lo, hi = np.percentile(means, [100.0 * alpha, 100.0 * (1.0 - alpha)])
+    return float(lo), float(hi)
+
+
 def paired_bootstrap_ci(
     a: Sequence[float],
     b: Sequence[float],
@@ -137,6 +221,10 @@ class Estimate:
     def signed(self) -> str:
         """``"+3.2 [-1.0, +7.5]"``: a difference, signs always shown, one decimal."""
         return f"{self.mean:+.1f} [{self.low:+.1f}, {self.high:+.1f}]"
+
+    def interval(self) -> str:
+        """``"[-1.0, +7.5]"``: a difference's interval alone, signs shown, one decimal."""
+        return f"[{self.low:+.1f}, {self.high:+.1f}]"
 
 
 @dataclass(frozen=True)
@@ -197,3 +285,60 @@ def paired_difference(
     b = [100.0 * float(by_id[line_key(ln)][field]) for ln in common]
     m, lo, hi = paired_bootstrap_ci(a, b, confidence, n_resamples, seed)
     return Estimate(m, lo, hi)
+
+
+def paired_values(
+    lines_a: Sequence[dict[str, Any]], lines_b: Sequence[dict[str, Any]], field: str
+) -> tuple[np.ndarray, list[str]]:
+    """``(a - b of field in percent, each pair's house)`` on the episodes both runs share.
+
+    Returns
+    -------
+    d : (n,) float, percent points, in the order of ``lines_a``
+    houses : n ``scene_id`` strings
+
+    Introduced in notebook 06.
+    """
+    by_id = {line_key(ln): ln for ln in lines_b}
+    common = [ln for ln in lines_a if line_key(ln) in by_id]
+    if not common:
+        raise ValueError("lines_a and lines_b share no episodes")
+    d = [100.0 * (float(ln[field]) - float(by_id[line_key(ln)][field])) for ln in common]
+    return np.asarray(d, dtype=np.float64), [str(ln["scene_id"]) for ln in common]
+
+
+@dataclass(frozen=True)
+class ClusteredDifference:
+    """A paired Δ (percent points) with its house-level and episode-level intervals.
+
+    Introduced in notebook 06.
+    """
+
+    houses: Estimate
+    episodes: Estimate
+    n: int
+    n_houses: int
+
+
+def clustered_difference(
+    lines_a: Sequence[dict[str, Any]],
+    lines_b: Sequence[dict[str, Any]],
+    field: str,
+    confidence: float = 0.95,
+    n_resamples: int = 10_000,
+    seed: int = 0,
+) -> ClusteredDifference:
+    """``a - b`` of ``field`` (percent), paired by key, with intervals over houses and episodes.
+
+    The house-level interval resamples ``scene_id`` clusters of the paired differences
+    (:func:`cluster_bootstrap_ci`); the episode-level one is :func:`paired_difference`'s.
+
+    Introduced in notebook 06.
+    """
+    d, houses = paired_values(lines_a, lines_b, field)
+    lo, hi = cluster_bootstrap_ci(d, houses, confidence, n_resamples, seed)
+    e_lo, e_hi = bootstrap_ci(d, confidence, n_resamples, seed)
+    m = float(d.mean())
+    return ClusteredDifference(
+        Estimate(m, lo, hi), Estimate(m, e_lo, e_hi), int(d.size), len(set(houses))
+    )
