@@ -22,7 +22,8 @@ Five subpackages, each importing only those listed before it (notebook 06):
   ``paper_tables`` (Table I and II, ``params.json``, their byte-for-byte regeneration),
   ``table_format`` (one table as Markdown, LaTeX and JSON), ``stats`` (bootstrap intervals,
   paired differences, the house-clustered bootstrap), ``power`` (the smallest detectable Δ),
-  ``stops_loops``, ``module_effects``, ``cited`` (the paper's numbers, never run), ``figures`` (Figures 6 and 7, the summary plot), ``animation`` (an episode GIF).
+  ``stops_loops``, ``module_effects``, ``cited`` (the paper's numbers, never run),
+  ``figures`` (Figures 6 and 7, the summary plot), ``animation`` (an episode GIF).
 - :mod:`~t2nav.evaluation.cli` - the commands ``run``, ``evaluate``, ``reproduce``,
   ``tables``, ``provenance`` and ``calibrate``.
 
