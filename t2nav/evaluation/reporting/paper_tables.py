@@ -145,7 +145,7 @@ def table_one(
         " ids); they are not comparable number for number with the HM3D rows above.",
     ]
     caption = "Table I: instance-image navigation (SR / SPL, %)"
-    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrrrcl", wide=True)
+    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrrrrcl", wide=True)
 
 
 def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
