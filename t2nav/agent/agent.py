@@ -122,6 +122,7 @@ class T2NavAgent:
             max_steps=wc.max_steps,
             seed=seed,
             timer=self.timer,
+            allow_final_guess=cfg.final_guess == "on",
         )
         self.t = 0
         self._K: tuple | None = None

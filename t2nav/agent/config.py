@@ -27,6 +27,12 @@ from t2nav.topology.config import TSLCConfig
 #: The four configurations of the paper's Table II, by name.
 ABLATIONS = ("baseline", "term", "tslc", "full")
 
+#: Configurations of Table II's appendix: name -> (ablation, AgentConfig overrides).
+APPENDIX = {"full-noguess": ("full", {"final_guess": "off"})}
+
+#: Values of :attr:`AgentConfig.final_guess`.
+FINAL_GUESS = ("on", "off")
+
 #: The ``t2nav calibrate`` runs that set the verify thresholds and the agent's TSLC guards
 #: (train split, stratified by category x look-alike; never val). Numbers are SR@1m replayed
 #: exactly from the runs at ``verify_score = inf`` (baseline / term).
@@ -97,6 +103,9 @@ class AgentConfig:
 
     use_term: bool = True  # design: ablation switch
     use_tslc: bool = True  # design: ablation switch
+    # design: ablation switch, "on" | "off"; off: the agent never enters the final-guess phase
+    # (no return to the best candidate seen; the episode ends when the budget does)
+    final_guess: str = "on"
     # perception (design): detector.name is the perception ("oracle" or "learned")
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
@@ -110,6 +119,10 @@ class AgentConfig:
     tslc: TSLCConfig = AGENT_TSLC  # paper + design + train (guards, CALIBRATION_RUNS)
 
     def __post_init__(self) -> None:
+        if self.final_guess not in FINAL_GUESS:
+            raise ValueError(
+                f"AgentConfig.final_guess must be one of {FINAL_GUESS}, got {self.final_guess!r}"
+            )
         if int(self.perception_interval_steps) < 1:
             raise ValueError(
                 "AgentConfig.perception_interval_steps must be >= 1, got "
@@ -170,11 +183,17 @@ class AgentConfig:
 
     @classmethod
     def ablation(cls, name: str, **overrides) -> AgentConfig:
-        """Return the configuration ``name`` in :data:`ABLATIONS` (baseline, term, tslc, full).
+        """Return the configuration ``name`` in :data:`ABLATIONS` (baseline, term, tslc, full)
+        or in :data:`APPENDIX` (``full-noguess``: full T²-Nav with ``final_guess = "off"``).
 
         ``overrides`` are :class:`AgentConfig` fields (``detector=DetectorConfig("learned")``).
         """
+        if name in APPENDIX:
+            base_name, values = APPENDIX[name]
+            return replace(cls.ablation(base_name, **overrides), **values)
         if name not in ABLATIONS:
-            raise ValueError(f"unknown ablation {name!r}; expected one of {ABLATIONS}")
+            raise ValueError(
+                f"unknown ablation {name!r}; expected one of {ABLATIONS + tuple(APPENDIX)}"
+            )
         base = cls(**overrides)
         return replace(base, use_term=name in ("term", "full"), use_tslc=name in ("tslc", "full"))

@@ -37,7 +37,9 @@ class NavigatorConfig:
     switch_margin: float = 0.15  # ci: another candidate must lead by this to switch target
     stop_distance_m: float = 0.8  # design: verify / stop within this distance of the object
     approach_budget_steps: int = 150  # design: give up a candidate not reached by then
-    final_guess_frac: float = 0.8  # design: after this fraction of max_steps, best seen
+    # design (0.8) until chosen on train: after this fraction of max_steps, go back to the best
+    # candidate seen (t2nav calibrate --guess-grid sweeps it; tag train once chosen)
+    final_guess_frac: float = 0.8
     # --- TSLC response (design; t2nav.navigation.loop_responses)
     loop_response: str = "blacklist"  # design: a registered loop response
     blacklist_radius_m: float = 2.0  # design: region around the matched earlier position

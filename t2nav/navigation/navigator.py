@@ -24,7 +24,9 @@ Decision rules (documented choices)
   is spent with candidates rejected, the agent returns to the best goal-category candidate
   seen (rejected ones included, by their best score), verifies it the same way and stops
   there whatever its score: a stop at the most likely instance can succeed, running out the
-  budget cannot. Such stops are counted apart (``stop_kind = "final_guess"``).
+  budget cannot. Such stops are counted apart (``stop_kind = "final_guess"``). With the
+  switch off (``allow_final_guess = False``, ``AgentConfig.final_guess = "off"``) the phase
+  never begins: the agent keeps exploring (or turning in place) until the budget ends.
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
   the matched region is blacklisted in frontier scoring and the frontier re-selected).
@@ -75,6 +77,7 @@ class Navigator:
     max_steps : int, the world's step budget (for the final guess)
     seed : int, seeds the escape turn of a stuck agent
     timer : PartTimer, optional; times the ``frontiers`` and ``planning`` parts
+    allow_final_guess : bool, False: never enter the final-guess phase
 
     Attributes
     ----------
@@ -102,6 +105,7 @@ class Navigator:
         max_steps: int,
         seed: int = 0,
         timer: PartTimer | None = None,
+        allow_final_guess: bool = True,
     ) -> None:
         if config.verify_score is None:
             raise ValueError(
@@ -113,6 +117,7 @@ class Navigator:
         self.planner = planner
         self.occ, self.sg, self.beliefs, self.goal_graph = occ, sg, beliefs, goal_graph
         self.max_steps = int(max_steps)
+        self.allow_final_guess = bool(allow_final_guess)
         self.timer = timer if timer is not None else PartTimer()
         self.full_turn = planner.turns_per_revolution
         self.blacklist = Blacklist()
@@ -231,9 +236,10 @@ class Navigator:
         """Head for the frontier, or go for the final guess."""
         cfg = self.config
         guess = None
+        may_guess = self.allow_final_guess and not self.final_guess
         with self.timer.part("frontiers"):
             late = step >= cfg.final_guess_frac * self.max_steps
-            if late and self.rejected and not self.final_guess:
+            if late and self.rejected and may_guess:
                 guess = self._final_guess(pose, step)
             elif self.explorer.select(
                 self.occ, xy, step, match.evidence_xy, match.evidence_w, self.blacklist
@@ -244,7 +250,7 @@ class Navigator:
             return Decision(self._go(ring, ("target", self.target), pose, step), None, check, guess)
         frontier = self.explorer.xy
         if frontier is None:
-            if not self.final_guess:
+            if may_guess:
                 guess = self._final_guess(pose, step)
             return Decision(Action.TURN_LEFT, None, check, guess)
         key = ("frontier", (float(frontier[0]), float(frontier[1])))

@@ -22,7 +22,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from t2nav.agent.config import ABLATIONS
+from t2nav.agent.config import ABLATIONS, APPENDIX
 from t2nav.core.overrides import parse_assignments
 from t2nav.core.paths import RESULTS_DIR
 from t2nav.evaluation.runs import datasets
@@ -121,7 +121,7 @@ def main(argv: list[str]) -> int:
     """Entry point of ``t2nav evaluate``; returns the exit code. Introduced in notebook 06."""
     p = argparse.ArgumentParser(prog="t2nav evaluate", description=__doc__.splitlines()[0])
     p.add_argument("--split", required=True, help="split name, e.g. ci or val")
-    p.add_argument("--config", required=True, choices=ABLATIONS)
+    p.add_argument("--config", required=True, choices=ABLATIONS + tuple(APPENDIX))
     p.add_argument(
         "--out",
         default=None,

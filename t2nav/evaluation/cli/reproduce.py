@@ -1,8 +1,11 @@
-"""``t2nav reproduce``: the kit's main job, all four ablations, then tables and figures.
+"""``t2nav reproduce``: the kit's main job, five configurations, then tables and figures.
+
+The five: Table II's four ablations and Table II's appendix, full T²-Nav with final guesses
+off (``full-noguess``).
 
 Examples::
 
-    t2nav reproduce                    # embedded val, learned perception, 4 configurations
+    t2nav reproduce                    # embedded val, learned perception, 5 configurations
     t2nav reproduce --perception both  # learned, then oracle (the upper bound)
     t2nav reproduce --fast             # the ci split (CI, a few minutes)
     t2nav reproduce --workers 2 --out results/
@@ -37,7 +40,7 @@ import sys
 import time
 from pathlib import Path
 
-from t2nav.agent.config import ABLATIONS
+from t2nav.agent.config import ABLATIONS, APPENDIX
 from t2nav.core.paths import DATA_DIR, RESULTS_DIR
 from t2nav.evaluation.cli.evaluate import (
     add_run_arguments,
@@ -62,8 +65,9 @@ from t2nav.worlds.scene import SceneSpec
 LOGGED = ("baseline", "full")
 
 #: Run order: Table I's two configurations first, so that an interrupted run already has
-#: both Table I rows (and the figures); then the two single-module ablations.
-ORDER = ("baseline", "full", "term", "tslc")
+#: both Table I rows (and the figures); then the two single-module ablations; then Table II's
+#: appendix (``full-noguess``: full T²-Nav with final guesses off).
+ORDER = ("baseline", "full", "term", "tslc", *APPENDIX)
 
 
 def _figures(args, run_dir: Path, dataset, out_dir: Path, perception: str) -> list[Path]:
@@ -176,7 +180,7 @@ def main(argv: list[str]) -> int:
         "--configs",
         nargs="+",
         default=list(ORDER),
-        choices=ABLATIONS,
+        choices=ABLATIONS + tuple(APPENDIX),
         help="configurations, run in this order (default: %(default)s)",
     )
     p.add_argument("--no-figures", action="store_true")

@@ -14,17 +14,25 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from t2nav.agent.config import ABLATIONS, APPENDIX
 from t2nav.evaluation.runs.files import read_results
 from t2nav.perception.components import PERCEPTIONS
 
-CONFIGS = ("baseline", "term", "tslc", "full")
+#: Table II's four configurations.
+CONFIGS = ABLATIONS
+
+#: The configurations of Table II's appendix (``full-noguess``: final guesses off).
+APPENDIX_CONFIGS = tuple(APPENDIX)
+
+#: Every configuration a run folder may hold, in table order.
+RUN_CONFIGS = CONFIGS + APPENDIX_CONFIGS
 
 #: Order of the perceptions in the tables: the kit's detector first, the oracle (its upper
 #: bound) beside it.
 TABLE_ORDER = ("learned", "oracle")
 
 
-def load_runs(results_dir: str | Path, configs: Sequence[str] = CONFIGS) -> dict[str, list]:
+def load_runs(results_dir: str | Path, configs: Sequence[str] = RUN_CONFIGS) -> dict[str, list]:
     """Read ``<results_dir>/<config>.jsonl`` for each configuration that has a file.
 
     Raises
@@ -55,7 +63,7 @@ def load_runs(results_dir: str | Path, configs: Sequence[str] = CONFIGS) -> dict
     return runs
 
 
-def load_perceptions(run_dir: str | Path, configs: Sequence[str] = CONFIGS) -> dict[str, dict]:
+def load_perceptions(run_dir: str | Path, configs: Sequence[str] = RUN_CONFIGS) -> dict[str, dict]:
     """``{perception: {config: lines}}`` of a run folder.
 
     ``run_dir`` holds ``<perception>/<config>.jsonl`` (the layout of ``t2nav reproduce``) or,
