@@ -7,7 +7,9 @@ as the cache, its git provenance). :func:`calibration_line` is the job's ``line_
 episode's ordinary result line plus ``"calibration"``, what the sweeps replay exactly
 (:func:`replay_data`): every verification check with its unrounded score and the geodesic
 distance from the agent to the goal at that step, the cumulative path length per step, the
-ground-truth revisits and the TSLC signature table of the path.
+first step at which the agent was within 1.0 m of the goal's view points (``reached_t``, from
+the world positions; the denominator of the verified recall), the ground-truth revisits and
+the TSLC signature table of the path.
 
 Introduced in notebook 06.
 """
@@ -20,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from t2nav.evaluation.metrics.episode import SUCCESS_DISTANCES_M
 from t2nav.evaluation.runs.episode import play, result_line
 from t2nav.topology.revisits import true_revisits
 from t2nav.topology.sweep import SignatureRow, signature_table
@@ -74,11 +77,16 @@ def calibration_line(job, world, episode, distractors=0, data_hash="", provenanc
     line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
     d0 = float(world.geodesic_distance_to_goal(pos[0]))
     revisits = true_revisits(pos[:, [0, 2]])  # the one definition (its defaults)
-    line["calibration"] = encode_run(d0, checks, step, revisits, table, len(record.actions))
+    near = [float(world.geodesic_distance_to_goal(p)) < SUCCESS_DISTANCES_M[0] for p in pos]
+    first = int(np.argmax(near)) if any(near) else None
+    payload = encode_run(d0, checks, step, revisits, table, len(record.actions), first)
+    line["calibration"] = payload
     return line
 
 
-def encode_run(d0: float, checks, path, revisits, table, steps: int | None = None) -> dict:
+def encode_run(
+    d0: float, checks, path, revisits, table, steps: int | None = None, reached_t=None
+) -> dict:
     """The replay data of one run as JSON (exact: floats keep every digit).
 
     Parameters
@@ -89,10 +97,12 @@ def encode_run(d0: float, checks, path, revisits, table, steps: int | None = Non
     revisits : (T,) bool array, ground-truth revisit steps (:func:`true_revisits`'s defaults)
     table : list of :class:`~t2nav.topology.sweep.SignatureRow`
     steps : actions taken (default ``T - 1``)
+    reached_t : int or None, first step within 1.0 m of the goal's view points (None: never)
 
     Introduced in notebook 06.
     """
     return {
+        "reached_t": None if reached_t is None else int(reached_t),
         "d0": _num(d0),
         "checks": [[int(t), float(s), bool(fg), _num(d)] for t, s, fg, d in checks],
         "path": [float(x) for x in path],
@@ -120,7 +130,8 @@ def replay_data(line: dict) -> dict:
     dict with ``config``, ``key``, ``category``, ``d0`` (m), ``checks`` (list of (t, score,
     final_guess, distance m)), ``path`` ((T,) float array, cumulative path length per step,
     m), ``revisits`` ((T,) bool array), ``table`` (list of
-    :class:`~t2nav.topology.sweep.SignatureRow`) and ``steps``.
+    :class:`~t2nav.topology.sweep.SignatureRow`), ``steps`` and, when the line carries it,
+    ``reached_t`` (int or None; absent in lines of an older kit).
 
     Introduced in notebook 06.
     """
@@ -138,7 +149,9 @@ def replay_data(line: dict) -> dict:
         )
         for step, size, cand, cand_size, dist in c["table"]
     ]
+    extra = {"reached_t": c["reached_t"]} if "reached_t" in c else {}
     return {
+        **extra,
         "config": line["config"],
         "key": f"{line['scene_id']}/{line['episode_id']}",
         "category": line["object_category"],

@@ -25,6 +25,7 @@ from collections import defaultdict
 
 import numpy as np
 
+from t2nav.evaluation.calibration.stops import stop_outcome, stop_summary
 from t2nav.navigation.verification import replay_threshold
 from t2nav.topology.revisits import decision_labels, pr_counts, pr_summary
 from t2nav.topology.sweep import table_decisions
@@ -49,8 +50,11 @@ def verify_rows(runs: list[dict]) -> list[dict]:
         for cfg in sorted({r["config"] for r in runs}) + ["all"]:
             rs = [r for r in runs if cfg in ("all", r["config"])]
             sr, spl, kinds, counts = [], [], defaultdict(int), {"tp": 0, "fp": 0, "fn": 0}
+            outcomes = []
             for r in rs:
-                t, kind, ok = replay_threshold(r["checks"], tau, SUCCESS_M)
+                out = stop_outcome(r, tau, SUCCESS_M)
+                t, kind, ok = out["t"], out["kind"], out["success"]
+                outcomes.append(out)
                 kinds[kind] += 1
                 sr.append(float(ok))
                 length = r["path"][t] if t is not None else 0.0
@@ -66,22 +70,40 @@ def verify_rows(runs: list[dict]) -> list[dict]:
                 **dict(kinds),
                 **counts,
                 **pr_summary(counts),
+                **stop_summary(outcomes),
             }
         rows.append(row)
     return rows
 
 
-def choose_verify(rows: list[dict], configs: list[str]) -> float:
-    """The threshold with the best mean success rate (ties: F1 of the checks, higher value).
+def _mean(row: dict, configs: list[str], metric: str) -> float:
+    return round(float(np.mean([row[c][metric] for c in configs])), 9)
+
+
+def best_row(rows: list[dict], configs: list[str], metric: str = "spl") -> dict:
+    """The row with the best mean ``metric`` (``"spl"`` or ``"sr"``) over ``configs``; ties:
+    the other metric's mean, F1 of the checks, then the higher threshold.
 
     Introduced in notebook 06.
     """
+    if metric not in ("spl", "sr"):
+        raise ValueError(f"metric must be 'spl' or 'sr', got {metric!r}")
+    other = "sr" if metric == "spl" else "spl"
 
     def key(row):
-        sr = np.mean([row[c]["sr"] for c in configs])
-        return (round(float(sr), 9), round(row["all"]["f1"] or 0.0, 9), row["verify_score"])
+        f1 = round(row["all"]["f1"] or 0.0, 9)
+        return (_mean(row, configs, metric), _mean(row, configs, other), f1, row["verify_score"])
 
-    return max(rows, key=key)["verify_score"]
+    return max(rows, key=key)
+
+
+def choose_verify(rows: list[dict], configs: list[str], metric: str = "spl") -> float:
+    """The threshold of :func:`best_row`: the best mean SPL by default, ``metric="sr"`` for
+    the SR-optimal one.
+
+    Introduced in notebook 06.
+    """
+    return best_row(rows, configs, metric)["verify_score"]
 
 
 def tslc_rows(runs: list[dict], tau: float, interval: int) -> list[dict]:

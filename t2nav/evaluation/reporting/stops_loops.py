@@ -2,7 +2,11 @@
 
 - **Stop kinds** (``stop_kind`` of the result lines): ``verified`` (STOP after a passed
   verification), ``final_guess`` (STOP at the best candidate seen, no threshold), ``none``
-  (the step budget ran out).
+  (the step budget ran out). Verified precision = successes (1.0 m) among the verified
+  stops; verified recall = successful verified stops among the episodes whose agent came
+  within 1.0 m of the goal's view points at some step (the line's ``goal_reached``; ``–`` for
+  lines without it); the share of successes from final guesses = final-guess successes / all
+  successes.
 - **Loop detection** against the ground-truth revisits of :mod:`t2nav.evaluation.metrics.loops`:
   precision = true detections / detections, recall = detected true loop events / true loop
   events, both summed over the episodes of a configuration (``–`` when the denominator is 0,
@@ -16,9 +20,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from t2nav.agent.config import APPENDIX
 from t2nav.core.record import STOP_KINDS
 from t2nav.evaluation.reporting.table_format import Table
-from t2nav.evaluation.runs.folders import CONFIGS, by_perception
+from t2nav.evaluation.runs.folders import RUN_CONFIGS, by_perception
 
 
 def stop_counts(lines: Sequence[dict[str, Any]]) -> dict[str, int]:
@@ -30,6 +35,35 @@ def stop_counts(lines: Sequence[dict[str, Any]]) -> dict[str, int]:
     for ln in lines:
         out[str(ln["stop_kind"])] += 1
     return out
+
+
+def stop_scores(lines: Sequence[dict[str, Any]]) -> dict[str, float | int | None]:
+    """Verified precision and recall and the final guesses' share of successes (at 1.0 m).
+
+    Returns
+    -------
+    dict with ``verified``, ``verified_ok``, ``successes``, ``guess_successes`` (ints),
+    ``reached`` (int, None when a line has no ``goal_reached``) and ``precision``, ``recall``,
+    ``guess_share`` (float in [0, 1] or None)
+
+    Introduced in notebook 06.
+    """
+    verified = [ln for ln in lines if ln["stop_kind"] == "verified"]
+    ok = sum(bool(ln["success_1m"]) for ln in verified)
+    wins = sum(bool(ln["success_1m"]) for ln in lines)
+    guess = sum(bool(ln["success_1m"]) for ln in lines if ln["stop_kind"] == "final_guess")
+    flags = [ln.get("goal_reached") for ln in lines]
+    reached = None if any(f is None for f in flags) else sum(bool(f) for f in flags)
+    return {
+        "verified": len(verified),
+        "verified_ok": ok,
+        "successes": wins,
+        "guess_successes": guess,
+        "reached": reached,
+        "precision": ok / len(verified) if verified else None,
+        "recall": ok / reached if reached else None,
+        "guess_share": guess / wins if wins else None,
+    }
 
 
 def loop_scores(lines: Sequence[dict[str, Any]]) -> dict[str, float | int | None]:
@@ -81,6 +115,9 @@ def stops_and_loops(runs: dict) -> Table:
         "Verified",
         "Final guess",
         "No stop",
+        "Verified precision",
+        "Verified recall",
+        "Successes from final guesses",
         "SR@0.1m",
         "SPL@0.1m",
         "Loop detections",
@@ -90,13 +127,15 @@ def stops_and_loops(runs: dict) -> Table:
     ]
     rows = []
     for perception, p_runs in by_perception(runs).items():
-        for cfg in CONFIGS:
+        for cfg in RUN_CONFIGS:
             lines = p_runs.get(cfg)
             if not lines:
                 continue
             stops = stop_counts(lines)
+            sc = stop_scores(lines)
+            recall = "–" if sc["reached"] is None else _ratio(sc["verified_ok"], sc["reached"])
             lp = loop_scores(lines)
-            tslc = cfg in ("tslc", "full")
+            tslc = APPENDIX.get(cfg, (cfg,))[0] in ("tslc", "full")
             rows.append(
                 [
                     perception,
@@ -105,6 +144,9 @@ def stops_and_loops(runs: dict) -> Table:
                     str(stops["verified"]),
                     str(stops["final_guess"]),
                     str(stops["none"]),
+                    _ratio(sc["verified_ok"], sc["verified"]),
+                    recall,
+                    _ratio(sc["guess_successes"], sc["successes"]),
                     _mean_pct(lines, "success_0p1m"),
                     _mean_pct(lines, "spl_0p1m"),
                     str(lp["detections"]),
@@ -116,7 +158,11 @@ def stops_and_loops(runs: dict) -> Table:
     notes = [
         "Stops: verified = STOP after a passed verification; final guess = STOP at the best"
         " candidate seen once the final-guess phase began (no threshold); no stop = step budget"
-        " spent. SR / SPL at 0.1 m (habitat-lab's success distance): means over episodes.",
+        " spent. Verified precision = successes at 1.0 m / verified stops; verified recall ="
+        " successful verified stops / episodes that came within 1.0 m of the goal's view points"
+        " at some step (– without the lines' goal_reached); successes from final guesses ="
+        " final-guess successes / successes at 1.0 m. SR / SPL at 0.1 m (habitat-lab's success"
+        " distance): means over episodes.",
         "Loop detection against ground-truth revisits computed from the world positions after"
         " the episode (never shown to the agent): a revisit is a return to within 1.0 m of a"
         " place visited at least 30 steps earlier after being more than 2.0 m away from it; a"
@@ -130,6 +176,6 @@ def stops_and_loops(runs: dict) -> Table:
         rows,
         "Stops and loop detections per configuration",
         notes,
-        align="llrrrrrrrrrr",
+        align="llrrrrrrrrrrrrr",
         wide=True,
     )
