@@ -215,7 +215,19 @@ def test_canonical_view_covers_every_field_once():
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
                 assert not new or g.name == "loop_response", (f.name, g.name)
         else:
-            assert (None, f.name) in covered
+            assert (None, f.name) in covered or f.name in ADDED_SWITCHES, f.name
+
+
+#: Top-level AgentConfig fields added after the shipped runs, with a non-default value: they
+#: enter the canonical view only when they differ from their default.
+ADDED_SWITCHES = {"final_guess": "off"}
+
+
+@pytest.mark.parametrize("name", sorted(ADDED_SWITCHES))
+def test_an_added_switch_enters_the_view_only_when_set(name):
+    assert name not in AgentConfig().canonical_view()
+    view = AgentConfig().with_values({name: ADDED_SWITCHES[name]}).canonical_view()
+    assert view[name] == ADDED_SWITCHES[name]
 
 
 def test_a_new_field_enters_the_view_only_when_it_differs():

@@ -17,7 +17,7 @@ import pytest
 from t2nav.evaluation.runs import files as RF
 from t2nav.evaluation.runs import lines as R
 
-CONFIGS = ("baseline", "term", "tslc", "full")
+CONFIGS = ("baseline", "term", "tslc", "full", "full-noguess")
 
 
 def _needs_sim():
@@ -58,7 +58,12 @@ def test_reproduce_fast_oracle_writes_lines_tables_and_figures(tmp_path, capsys)
     assert "N (oracle)" in table2 and "N (learned)" not in table2
     assert "printed 'w/o TeRM'" in table2
     assert (run / "tables" / "table1.tex").read_text().count("reported by the paper (HM3D)") == 9
-    assert (run / "tables" / "stops_loops.md").read_text().count("| oracle |") == 4
+    assert (run / "tables" / "stops_loops.md").read_text().count("| oracle |") == 5
+    appendix = (run / "tables" / "table2_appendix.md").read_text()
+    assert "| oracle | T²-Nav, final guesses off | 2 |" in appendix
+    noguess = RF.read_results(run / "oracle" / "full-noguess.jsonl")
+    assert all(ln["stop_kind"] != "final_guess" for ln in noguess)
+    assert (run / "tables" / "targets.md").is_file()
     # rerunning resumes: nothing is recomputed, the lines stay byte-identical
     before = (run / "oracle" / "full.jsonl").read_bytes()
     assert main(args[:-2] + ["--perception", "oracle", "--no-figures"]) == 0

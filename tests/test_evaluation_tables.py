@@ -6,11 +6,18 @@ import json
 
 import pytest
 
+from t2nav.evaluation.reporting.appendix import table_two_appendix
 from t2nav.evaluation.reporting.cited import TABLE1_CITED, TABLE2_PAPER, TEXT_GAINS
 from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.paper_tables import load_runs, table_one, table_two, write_tables
-from t2nav.evaluation.reporting.stops_loops import loop_scores, stop_counts, stops_and_loops
+from t2nav.evaluation.reporting.stops_loops import (
+    loop_scores,
+    stop_counts,
+    stop_scores,
+    stops_and_loops,
+)
 from t2nav.evaluation.reporting.table_format import Table, latex_escape
+from t2nav.evaluation.reporting.targets import target_rows, targets
 from t2nav.evaluation.runs import files as RF
 from t2nav.evaluation.runs import lines as R
 from t2nav.evaluation.runs.folders import load_perceptions
@@ -138,13 +145,13 @@ def test_stops_and_loop_precision_recall():
     t = stops_and_loops({"tslc": lines, "baseline": _lines("baseline", [0], [0.0])})
     rows = {r[1]: r for r in t.rows}
     assert rows["tslc"][:6] == ["oracle", "tslc", "3", "1", "1", "1"]
-    assert rows["tslc"][8:] == ["4", "0.75 (3/4)", "2", "0.25 (1/4)"]
-    assert rows["baseline"][8:] == ["0", "– (no TSLC)", "0", "– (no TSLC)"]  # no detector
+    assert rows["tslc"][11:] == ["4", "0.75 (3/4)", "2", "0.25 (1/4)"]
+    assert rows["baseline"][11:] == ["0", "– (no TSLC)", "0", "– (no TSLC)"]  # no detector
     assert loop_scores(lines)["precision"] == pytest.approx(0.75)
     assert stop_counts(lines) == {"verified": 1, "final_guess": 1, "none": 1}
     lines[0].update(loop_detections=0, loop_detections_true=0, loop_events_detected=0)
     t = stops_and_loops({"tslc": lines})
-    assert t.rows[0][8:] == ["0", "–", "2", "0.00 (0/4)"]
+    assert t.rows[0][11:] == ["0", "–", "2", "0.00 (0/4)"]
 
 
 def test_table_one_marks_cited_rows(tmp_path):
@@ -188,7 +195,7 @@ def test_write_and_load(tmp_path):
                 w.write(ln)
     paths = write_tables(tmp_path, tmp_path / "out", n_resamples=100)
     assert sorted(p.name for p in paths) == sorted(
-        [f"{t}.{e}" for t in ("module_effects", "stops_loops", "table1", "table2")
+        [f"{t}.{e}" for t in ("module_effects", "stops_loops", "table1", "table2", "targets")
          for e in ("md", "tex", "json")] + ["params.json"]
     )  # fmt: skip
     doc = json.loads((tmp_path / "out" / "table2.json").read_text())
@@ -234,3 +241,59 @@ def test_run_folder_layout_by_perception(tmp_path):
         w.write(_lines("full", [1], [0.5])[0])
     with pytest.raises(ValueError, match="holds both"):
         load_perceptions(tmp_path)
+
+
+def test_stops_columns_verified_precision_recall_and_guess_share():
+    lines = _lines("full", [1, 1, 0, 1, 0], [0.5] * 5)
+    lines[1].update(stop_kind="final_guess")
+    lines[3].update(stop_kind="final_guess")
+    lines[4].update(stop_kind="none", stop_called=False)
+    # verified: 0 (win), 2 (loss); final guesses 1, 3 (wins)
+    sc = stop_scores(lines)
+    assert (sc["verified"], sc["verified_ok"], sc["successes"], sc["guess_successes"]) == (
+        2, 1, 3, 2,
+    )  # fmt: skip
+    assert sc["precision"] == 0.5 and sc["guess_share"] == pytest.approx(2 / 3)
+    assert sc["reached"] is None and sc["recall"] is None  # lines without goal_reached
+    row = stops_and_loops({"full": lines}).rows[0]
+    assert row[6:9] == ["0.50 (1/2)", "–", "0.67 (2/3)"]
+    for ln, reached in zip(lines, (True, True, True, True, False)):
+        ln["goal_reached"] = reached
+    assert stop_scores(lines)["recall"] == 0.25  # one verified win among 4 that got there
+    assert stops_and_loops({"full": lines}).rows[0][7] == "0.25 (1/4)"
+
+
+def test_table_two_appendix_rows_per_perception():
+    runs = {
+        "oracle": {"full": _lines("full", [1, 1, 1, 0], [0.5] * 4),
+                   "full-noguess": _lines("full-noguess", [1, 0, 0, 0], [0.75] * 4)},
+        "learned": {"full": _lines("full", [1, 0, 0, 0], [0.5] * 4, "learned")},
+    }  # fmt: skip
+    runs["oracle"]["full-noguess"][1].update(stop_kind="none", stop_called=False)
+    t = table_two_appendix(runs, n_resamples=100)
+    rows = {(r[0], r[1]): r for r in t.rows}
+    off = rows[("oracle", "T²-Nav, final guesses off")]
+    assert off[2] == "4"
+    assert off[3].startswith("25.0 [") and off[5].startswith("-50.0 [")
+    assert off[7:] == ["3", "0", "1"]
+    assert rows[("oracle", "T²-Nav")][5] == "–"
+    assert rows[("learned", "T²-Nav, final guesses off")][3] == "not run"
+
+
+def test_targets_met_and_not_met():
+    oracle = _lines("full", [1, 1, 1, 0], [0.5] * 4)
+    oracle[2].update(stop_kind="final_guess")  # 2 of 3 successes verified: 0.67 < 0.70
+    learned = _lines("full", [1, 1, 0, 0], [0.5] * 4, "learned")
+    learned[2].update(stop_kind="none")
+    learned[3].update(stop_kind="none")
+    rows = target_rows({"oracle": {"full": oracle}, "learned": {"full": learned}})
+    got = {(r["target"], r["perception"]): (r["value"], r["met"]) for r in rows}
+    assert got[("verified stops / successes", "oracle")] == ("0.67 (2/3)", False)
+    assert got[("verified precision", "oracle")] == ("0.67 (2/3)", False)  # one verified loss
+    assert got[("verified stops / successes", "learned")] == ("1.00 (2/2)", True)
+    assert got[("verified precision", "learned")] == ("1.00 (2/2)", True)
+    assert got[("oracle >= learned, SR", "both")] == ("75.0 vs 50.0", True)
+    assert got[("oracle >= learned, SPL", "both")] == ("50.0 vs 50.0", True)
+    assert targets({"oracle": {"full": oracle}}).rows[0][-1] == "not met"
+    empty = target_rows({"full": _lines("full", [0, 0], [0.0, 0.0])})
+    assert [r["met"] for r in empty] == [False, False]  # nothing supports them

@@ -5,8 +5,9 @@ Example::
     t2nav tables --results data/results/embedded_val --out results/tables
 
 reads ``<results>/<perception>/<config>.jsonl`` (or a flat ``<results>/<config>.jsonl``) for
-baseline, term, tslc and full (those present) and writes ``table1``, ``table2``,
-``stops_loops`` and ``module_effects`` as ``.md``, ``.tex`` and ``.json``, and ``params.json``.
+baseline, term, tslc, full and full-noguess (those present) and writes ``table1``, ``table2``,
+``stops_loops``, ``module_effects``, ``table2_appendix`` (with a full-noguess run) and
+``targets`` as ``.md``, ``.tex`` and ``.json``, and ``params.json``.
 ``--perception oracle|learned|both`` (default both: those present) picks the runs.
 
 Introduced in notebook 06.

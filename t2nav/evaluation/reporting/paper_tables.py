@@ -11,7 +11,9 @@
   under the same perception.
 - Stop kinds, the 0.1 m metrics and loop-detection precision / recall per configuration are
   :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
-  :mod:`t2nav.evaluation.reporting.module_effects`.
+  :mod:`t2nav.evaluation.reporting.module_effects`; Table II's appendix (final guesses off)
+  is :mod:`t2nav.evaluation.reporting.appendix`; the stops' targets are
+  :mod:`t2nav.evaluation.reporting.targets`.
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
@@ -29,6 +31,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from t2nav.evaluation.reporting.appendix import table_two_appendix
 from t2nav.evaluation.reporting.cited import (
     TABLE1_CITED,
     TABLE1_CITED_NOTE,
@@ -39,6 +42,7 @@ from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.stats import paired_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
 from t2nav.evaluation.reporting.table_format import Table
+from t2nav.evaluation.reporting.targets import targets
 from t2nav.evaluation.runs.folders import CONFIGS, by_perception, load_perceptions, load_runs
 from t2nav.evaluation.runs.lines import line_key
 
@@ -199,7 +203,8 @@ def write_tables(
     seed: int = 0,
     perceptions: Sequence[str] | None = None,
 ) -> list[Path]:
-    """Write Table I, Table II, ``stops_loops`` and ``module_effects`` to ``out_dir``.
+    """Write Table I, Table II, ``stops_loops``, ``module_effects``, ``table2_appendix`` (when
+    a ``full-noguess`` run is present) and ``targets`` to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
     for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
@@ -230,6 +235,9 @@ def write_tables(
     ]
     if any(len(r) > 1 for r in runs.values()):
         tables.append(("module_effects", module_effects(runs, n_resamples, seed)))
+    if any("full-noguess" in r for r in runs.values()):
+        tables.append(("table2_appendix", table_two_appendix(runs, n_resamples, seed)))
+    tables.append(("targets", targets(runs)))
     for name, table in tables:
         for ext, text in (
             ("md", table.to_markdown()),
