@@ -27,7 +27,7 @@ def row_label(r: dict) -> str:
 
 def _verify_line(r: dict, cfgs: list[str]) -> str:
     a = r["all"]
-    cells = "".join(f" {r[c]['sr']:6.3f} {r[c]['spl']:6.3f}" for c in cfgs)
+    cells = "".join(f"{r[c]['sr']:9.3f}{r[c]['spl']:9.3f}" for c in cfgs)
     stops = f"{_fmt(a['verified_precision'])} {_fmt(a['verified_recall'])} {_fmt(a['guess_share'])}"
     checks = f"{_fmt(a['precision'])} {_fmt(a['recall'])} {_fmt(a['f1'])}"
     kinds = f"{a.get('verified', 0)}/{a.get('final_guess', 0)}/{a.get('none', 0)}"
@@ -41,8 +41,8 @@ def print_tables(doc: dict) -> None:
     """
     cfgs = doc["configs"]
     print(f"verify_score on {doc['split']} ({doc['perception']}, {doc['episodes']} episodes)")
-    head = "".join(f" {c[:6] + ' SR':>6} {'SPL':>6}" for c in cfgs)
-    print(f"appr  guess tau  {head}  vP    vR    guess  chkP  chkR  chkF1  v/fg/none commit")
+    head = "".join(f"{'SR ' + c[:4]:>9}{'SPL ' + c[:4]:>9}" for c in cfgs)
+    print(f"appr  guess tau{head}  vP    vR    guess  chkP  chkR  chkF1  v/fg/none commit")
     for r in doc["verify"]:
         print(_verify_line(r, cfgs))
     print("vP = successes / verified stops; vR = successful verified stops / episodes that came")
