@@ -81,7 +81,9 @@ class AgentConfig:
 
     ``use_term`` and ``use_tslc`` are the ablation switches: both off is the UniGoal-like
     baseline, both on is full T²-Nav. Every other field is shared by all four
-    configurations so that they differ only by the modules under test.
+    configurations so that they differ only by the modules under test. ``final_guess``
+    (``"on"`` / ``"off"``) switches the final-guess phase; off, it is Table II's appendix
+    row ``full-noguess`` (:data:`APPENDIX`).
 
     Where each value comes from (the tag after each field of every box's config): **design**
     (a choice of the kit, reasoned in the module that uses it, never fitted), **paper**
