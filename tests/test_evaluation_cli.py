@@ -31,9 +31,10 @@ def test_tables_command_writes_the_tables(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "Table II" in out and "reported by the paper" in out
     names = sorted(p.name for p in (tmp_path / "tables").iterdir())
-    assert names[-6:] == ["table1.json", "table1.md", "table1.tex", "table2.json", "table2.md",
-                          "table2.tex"]  # fmt: skip
+    assert names[-9:] == ["table1.json", "table1.md", "table1.tex", "table2.json", "table2.md",
+                          "table2.tex", "targets.json", "targets.md", "targets.tex"]  # fmt: skip
     assert "stops_loops.md" in names and "params.json" in names
+    assert "table2_appendix.md" not in names  # no full-noguess run here
     assert cli.main(["tables", "--results", str(tmp_path), "--perception", "learned"]) == 2
     assert "holds no" in capsys.readouterr().err
 
