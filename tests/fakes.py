@@ -278,3 +278,55 @@ def room_with_two_openings():
     occ.obstacle[ro0 : ro1 + 1, c0] = False
     occ.obstacle[ro0 : ro1 + 1, c1] = False
     return occ
+
+
+#: Neutral values of every result-line field, for tests that build lines by hand.
+LINE_DEFAULTS = {
+    "episode_id": "0",
+    "scene_id": "house",
+    "object_category": "chair",
+    "split": "val",
+    "config": "baseline",
+    "perception": "oracle",
+    "config_hash": "h",
+    "seed": 0,
+    "success_1m": False,
+    "spl_1m": 0.0,
+    "success_0p2m": False,
+    "spl_0p2m": 0.0,
+    "success_0p1m": False,
+    "spl_0p1m": 0.0,
+    "distance_to_goal_m": 0.5,
+    "path_length_m": 3.0,
+    "d0_m": 2.0,
+    "steps": 20,
+    "stop_called": True,
+    "stop_kind": "verified",
+    "failure": "stopped_elsewhere",
+    "goal_frames_seen": 0,
+    "goal_reached": False,
+    "loop_detections": 0,
+    "loop_detections_true": 0,
+    "loop_true_events": 0,
+    "loop_events_detected": 0,
+    "distractors": 1,
+    "lookalike": False,
+    "data_hash": "",
+    "git_commit": None,
+    "tree_clean": None,
+    "wall_time_s": 1.0,
+    "versions": {},
+}
+
+
+def fake_line(**fields):
+    """A result line with :data:`LINE_DEFAULTS` where ``fields`` says nothing.
+
+    A success (``success_1m`` true) defaults to failure class ``verified``.
+    """
+    from t2nav.evaluation.runs.lines import make_line
+
+    values = {**LINE_DEFAULTS, **fields}
+    if "failure" not in fields and values["success_1m"]:
+        values["failure"] = "verified"
+    return make_line(**values)

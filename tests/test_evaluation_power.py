@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from fakes import fake_line
 from scipy import stats as sps
 
 from t2nav.evaluation.reporting.power import (
@@ -15,7 +16,6 @@ from t2nav.evaluation.reporting.power import (
     power_rows,
     power_table,
 )
-from t2nav.evaluation.runs import lines as R
 
 
 def test_clustered_se_equal_houses_is_the_se_of_house_means():
@@ -58,36 +58,15 @@ def test_paper_gains_are_table_two_differences():
 
 def _lines(cfg, succ, houses):
     return [
-        R.make_line(
+        fake_line(
             episode_id=str(i),
             scene_id=h,
-            object_category="chair",
             split="val",
             config=cfg,
             perception="learned",
             config_hash="h" + cfg,
-            seed=0,
             success_1m=bool(s),
             spl_1m=0.5 * s,
-            success_0p1m=False,
-            spl_0p1m=0.0,
-            distance_to_goal_m=0.5,
-            path_length_m=3.0,
-            d0_m=2.0,
-            steps=20,
-            stop_called=True,
-            stop_kind="verified",
-            loop_detections=0,
-            loop_detections_true=0,
-            loop_true_events=0,
-            loop_events_detected=0,
-            distractors=1,
-            lookalike=False,
-            data_hash="",
-            git_commit=None,
-            tree_clean=None,
-            wall_time_s=1.0,
-            versions={},
         )
         for i, (s, h) in enumerate(zip(succ, houses))
     ]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from fakes import fake_line
 
 from t2nav.evaluation.reporting.stats import (
     bootstrap_ci,
@@ -13,7 +14,6 @@ from t2nav.evaluation.reporting.stats import (
     clustered_difference,
     paired_difference,
 )
-from t2nav.evaluation.runs import lines as R
 
 
 def test_two_houses_by_hand():
@@ -58,36 +58,15 @@ def test_deterministic_and_seeded():
 
 def _lines(cfg, succ, houses):
     return [
-        R.make_line(
+        fake_line(
             episode_id=str(i),
             scene_id=h,
-            object_category="chair",
             split="val",
             config=cfg,
-            perception="oracle",
-            config_hash="h",
-            seed=0,
+            perception="learned",
+            config_hash="h" + cfg,
             success_1m=bool(s),
             spl_1m=0.5 * s,
-            success_0p1m=False,
-            spl_0p1m=0.0,
-            distance_to_goal_m=0.5,
-            path_length_m=3.0,
-            d0_m=2.0,
-            steps=20,
-            stop_called=True,
-            stop_kind="verified",
-            loop_detections=0,
-            loop_detections_true=0,
-            loop_true_events=0,
-            loop_events_detected=0,
-            distractors=1,
-            lookalike=False,
-            data_hash="",
-            git_commit=None,
-            tree_clean=None,
-            wall_time_s=1.0,
-            versions={},
         )
         for i, (s, h) in enumerate(zip(succ, houses))
     ]

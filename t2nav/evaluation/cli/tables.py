@@ -5,9 +5,10 @@ Example::
     t2nav tables --results data/results/embedded_val --out results/tables
 
 reads ``<results>/<perception>/<config>.jsonl`` (or a flat ``<results>/<config>.jsonl``) for
-baseline, term, tslc and full (those present) and writes ``table1``, ``table2``,
-``stops_loops``, ``failures``, ``module_effects``, ``failure_transitions`` and ``power`` as
-``.md``, ``.tex`` and ``.json``, and ``params.json``.
+baseline, term, tslc, full and full-noguess (those present) and writes ``table1``, ``table2``,
+``stops_loops``, ``failures``, ``module_effects``, ``failure_transitions``, ``power``,
+``table2_appendix`` (with a full-noguess run) and ``targets`` as ``.md``, ``.tex`` and
+``.json``, and ``params.json``.
 ``--perception oracle|learned|both`` (default both: those present) picks the runs.
 
 Introduced in notebook 06.

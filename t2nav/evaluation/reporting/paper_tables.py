@@ -15,7 +15,9 @@
   configuration are :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
   :mod:`t2nav.evaluation.reporting.module_effects`; why episodes fail, and which failures each
   module fixes, :mod:`t2nav.evaluation.reporting.failures`; what the split can resolve
-  (smallest detectable Δ at 80% power) is :mod:`t2nav.evaluation.reporting.power`.
+  (smallest detectable Δ at 80% power) is :mod:`t2nav.evaluation.reporting.power`; Table II's appendix (final guesses off) is
+  :mod:`t2nav.evaluation.reporting.appendix`; the stops' targets are
+  :mod:`t2nav.evaluation.reporting.targets`.
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
@@ -33,6 +35,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from t2nav.evaluation.reporting.appendix import table_two_appendix
 from t2nav.evaluation.reporting.cited import (
     TABLE1_CITED,
     TABLE1_CITED_NOTE,
@@ -46,6 +49,7 @@ from t2nav.evaluation.reporting.power import power_table
 from t2nav.evaluation.reporting.stats import clustered_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
 from t2nav.evaluation.reporting.table_format import Table
+from t2nav.evaluation.reporting.targets import targets
 from t2nav.evaluation.runs.folders import CONFIGS, by_perception, load_perceptions, load_runs
 from t2nav.evaluation.runs.lines import line_key
 
@@ -216,7 +220,8 @@ def write_tables(
     perceptions: Sequence[str] | None = None,
 ) -> list[Path]:
     """Write Table I, Table II, ``stops_loops``, ``failures``, ``module_effects``,
-    ``failure_transitions`` and ``power`` to ``out_dir``.
+    ``failure_transitions``, ``power``, ``table2_appendix`` (when a ``full-noguess`` run is
+    present) and ``targets`` to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
     for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
@@ -251,6 +256,9 @@ def write_tables(
         tables.append(("failure_transitions", transitions_table(runs)))
     if any("baseline" in r and len(r) > 1 for r in runs.values()):
         tables.append(("power", power_table(runs)))
+    if any("full-noguess" in r for r in runs.values()):
+        tables.append(("table2_appendix", table_two_appendix(runs, n_resamples, seed)))
+    tables.append(("targets", targets(runs)))
     for name, table in tables:
         for ext, text in (
             ("md", table.to_markdown()),
