@@ -6,7 +6,10 @@ or latest view) -> loop detection every 10 steps (TSLC) -> decide (candidate or 
 sub-goal, distance field) -> one discrete action. Detection and the scene-graph update run
 every ``perception_interval_steps`` steps while exploring and every step while a candidate
 is targeted (:meth:`T2NavAgent.perceives`). The four ablations run this same code;
-``use_term`` and ``use_tslc`` only switch the belief rule and the loop detector.
+``use_term`` and ``use_tslc`` only switch the belief rule and the loop detector. The
+component oracles of the headroom runs (``recognition`` / ``loops`` = ``"oracle"``) read the
+evaluation's :class:`t2nav.core.oracle.OracleChannel` through :mod:`t2nav.agent.oracles`; no
+other configuration can open it (:meth:`T2NavAgent.open_oracle`).
 
 The decision rules live in :class:`t2nav.navigation.navigator.Navigator`; the log is a typed
 :class:`t2nav.core.record.AgentLog` (:mod:`t2nav.agent.log`).
@@ -22,8 +25,10 @@ import numpy as np
 
 from t2nav.agent.config import AgentConfig
 from t2nav.agent.log import STEP_PARTS, TIMING_PARTS, loop_event, new_log, step_record
+from t2nav.agent.oracles import AgentOracle
 from t2nav.core.contracts import Action, Observation
 from t2nav.core.frames import intrinsics_for
+from t2nav.core.oracle import OracleChannel
 from t2nav.core.record import AgentLog, LoopEvent
 from t2nav.core.timing import PartTimer
 from t2nav.graphs.goal_graph import build_goal_graph
@@ -56,7 +61,8 @@ class T2NavAgent:
 
     Attributes (after :meth:`reset`)
     --------------------------------
-    goal_graph, occ, sg, beliefs, loops (LoopDetector or None), navigator, log (AgentLog)
+    goal_graph, occ, sg, beliefs, loops (LoopDetector or None), navigator, log (AgentLog),
+    oracle (AgentOracle or None: only with an oracle axis and an opened channel)
 
     Introduced in notebook 05.
     """
@@ -89,6 +95,27 @@ class T2NavAgent:
         )
         self.log: AgentLog | None = None
         self.t = 0
+        self.channel: OracleChannel | None = None
+        self.oracle: AgentOracle | None = None
+
+    def open_oracle(self, channel: OracleChannel) -> None:
+        """Accept the evaluation's oracle channel (before :meth:`reset`).
+
+        Raises
+        ------
+        ValueError
+            When the configuration names no oracle axis (``recognition`` and ``loops`` are
+            not ``"oracle"``): the kit's own configurations never receive oracle truth.
+        """
+        cfg = self.config
+        if cfg.recognition != "oracle" and cfg.loop_mode() != "oracle":
+            raise ValueError(
+                "T2NavAgent.open_oracle: this configuration (recognition "
+                f"{cfg.recognition!r}, loops {cfg.loop_mode()!r}) takes no oracle channel"
+            )
+        if not isinstance(channel, OracleChannel):
+            raise ValueError(f"T2NavAgent.open_oracle: expected an OracleChannel, got {channel!r}")
+        self.channel = channel
 
     # ------------------------------------------------------------------ episode
     def reset(self, observation: Observation, seed: int = 0) -> None:
@@ -108,7 +135,17 @@ class T2NavAgent:
         self.occ = OccupancyMap.for_world(wc, cfg.map)
         self.sg = SceneGraph()
         self.beliefs = CandidateBeliefs(cfg.use_term, cfg.term)
-        self.loops = LoopDetector(cfg.tslc) if cfg.use_tslc else None
+        self.loops = LoopDetector(cfg.tslc) if cfg.loop_mode() == "tslc" else None
+        rec, lo = cfg.recognition == "oracle", cfg.loop_mode() == "oracle"
+        self.oracle = None
+        if rec or lo:
+            if self.channel is None:
+                raise ValueError(
+                    f"T2NavAgent: recognition {cfg.recognition!r} / loops {cfg.loop_mode()!r} "
+                    "need the evaluation's OracleChannel (open_oracle; "
+                    "t2nav.evaluation.runs.oracles.oracle_episode)"
+                )
+            self.oracle = AgentOracle(self.channel, rec, lo, cfg.recognition_iou)
         with self.timer.part("goal_graph"):
             self.goal_graph = build_goal_graph(goal, self.detector, self.encoder)
         self.navigator = Navigator(
@@ -123,6 +160,8 @@ class T2NavAgent:
             seed=seed,
             timer=self.timer,
         )
+        if self.oracle is not None and self.oracle.recognition:
+            self.navigator.score_filter = self.oracle.scores
         self.t = 0
         self._K: tuple | None = None
         encoder = getattr(self.encoder, "name", cfg.encoder.name)
@@ -142,11 +181,13 @@ class T2NavAgent:
         pose = np.asarray(observation.pose, dtype=np.float64)
         K = self._intrinsics(np.shape(observation.depth))
         perceive = self.perceives(step)
+        rec = self.oracle if self.oracle is not None and self.oracle.recognition else None
         with part("perception"):
             o = observation
             if perceive:
                 ids = o.instance_ids if self.reads_ids else None
                 dets = self.detector.detect(o.rgb, o.depth, ids)
+                goal_det = rec.goal_detection(step, dets) if rec is not None else None
         with part("mapping"):
             if self.navigator.bumped(observation.collided):
                 self.occ.mark_collision(pose)
@@ -155,6 +196,8 @@ class T2NavAgent:
             seen = []  # a step without perception observes no object
             if perceive:
                 seen = self._update_scene_graph(observation, dets, pose, K, step)
+                if rec is not None:
+                    rec.note_seen(seen, goal_det)
                 focus = self.navigator.verification_view(pose, step)
                 if focus is not None:  # honest verification: re-encode the close, framed view
                     self.sg.reencode(focus, observation.rgb, self.encoder)
@@ -167,8 +210,12 @@ class T2NavAgent:
                 self.navigator.rejected,
                 config=self.config.matching,
             )
+            if rec is not None:  # the matcher is told which candidate is the goal
+                m.scores = rec.scores(m.scores, self.navigator.rejected)
         with part("memory"):
             scores = self._decision_scores(seen, m, step)
+            if rec is not None:  # and so is the verifier
+                scores = rec.scores(scores, self.navigator.rejected)
         with part("loops"):
             loop = self.update_loops(pose, step)
         with part("decision"):
@@ -185,6 +232,7 @@ class T2NavAgent:
             len(self.sg.nodes),
             self.timer.lap_ms(STEP_PARTS),
             loop,
+            self.navigator.mode,
         )
         self.log.steps.append(rec)
         if d.verification is not None:
@@ -233,15 +281,21 @@ class T2NavAgent:
         """TSLC in the loop: feed the pose; on a detection blacklist the matched region.
 
         Returns the logged detection (:class:`t2nav.core.record.LoopEvent`) or None. A no-op
-        without TSLC.
+        without TSLC; with ``loops = "oracle"`` the event comes from the channel instead
+        (:meth:`t2nav.agent.oracles.AgentOracle.loop`, exploring mode only).
         """
-        if self.loops is None:
+        if self.oracle is not None and self.oracle.loops:
+            ev = self.oracle.loop(step, self.navigator.mode, self.log.steps)
+            xy = None if ev is None else ev.matched_xy
+        elif self.loops is None:
             return None
-        res = self.loops.update(np.asarray(pose, dtype=float), step)
-        if not res.detected:
+        else:
+            res = self.loops.update(np.asarray(pose, dtype=float), step)
+            ev = loop_event(step, res) if res.detected else None
+            xy = res.match["position"] if res.detected else None  # unrounded
+        if ev is None:
             return None
-        ev = loop_event(step, res)
-        self.navigator.on_loop(np.asarray(res.match["position"], dtype=float), step)
+        self.navigator.on_loop(np.asarray(xy, dtype=float), step)
         self.log.loop_detections.append(ev)
         return ev
 

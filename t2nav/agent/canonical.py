@@ -8,7 +8,9 @@ configuration keeps its hash and the shipped results pass provenance unchanged.
 
 A field added after the shipped runs enters the view, as ``"<section>.<field>"``, only when
 its value differs from its default (the behaviour that existed before it), so adding a
-field never changes the hash of a configuration that does not use it.
+field never changes the hash of a configuration that does not use it. ``loops`` enters only
+as ``"oracle"``: ``"tslc"`` and ``"off"`` say what ``use_tslc`` already says
+(:meth:`~t2nav.agent.config.AgentConfig.loop_mode`).
 
 Introduced in notebook 06.
 """
@@ -122,6 +124,9 @@ def canonical_view(config) -> dict[str, Any]:
                     continue
                 if getattr(value, g.name) != _default(g):
                     out[f"{f.name}.{g.name}"] = _plain(getattr(value, g.name))
+        elif f.name == "loops":
+            if value == "oracle":
+                out[f.name] = value
         elif value != _default(f):
             out[f.name] = _plain(value)
     return out

@@ -27,6 +27,18 @@ from t2nav.topology.config import TSLCConfig
 #: The four configurations of the paper's Table II, by name.
 ABLATIONS = ("baseline", "term", "tslc", "full")
 
+#: Who tells the matcher and the verifier which detection is the goal (``recognition``): the
+#: kit's scores, or the evaluation's goal-instance mask (a component oracle, issue 18).
+RECOGNITION_MODES = ("detector", "oracle")
+
+#: What drives TSLC's response (``loops``): the detector, the ground-truth revisits of the
+#: evaluation (exploring mode only), or nothing.
+LOOP_MODES = ("tslc", "oracle", "off")
+
+#: Configuration-name suffixes of the oracle axes, ``<ablation>[+rec_oracle][+loops_oracle]``
+#: (``full+rec_oracle+loops_oracle``): suffix -> (field, value).
+ORACLE_SUFFIXES = {"rec_oracle": ("recognition", "oracle"), "loops_oracle": ("loops", "oracle")}
+
 #: The ``t2nav calibrate`` runs that set the verify thresholds and the agent's TSLC guards
 #: (train split, stratified by category x look-alike; never val). Numbers are SR@1m replayed
 #: exactly from the runs at ``verify_score = inf`` (baseline / term).
@@ -108,8 +120,28 @@ class AgentConfig:
     navigator: NavigatorConfig = field(default_factory=NavigatorConfig)  # design + ci + train
     term: TeRMConfig = field(default_factory=TeRMConfig)  # paper + design (memory.config)
     tslc: TSLCConfig = AGENT_TSLC  # paper + design + train (guards, CALIBRATION_RUNS)
+    # component oracles (design, issue 18; only the headroom runs set them, by name suffix)
+    recognition: str = "detector"  # design: RECOGNITION_MODES; "oracle" reads the goal mask
+    loops: str | None = None  # design: LOOP_MODES; None = "tslc" with use_tslc, else "off"
+    recognition_iou: float = 0.5  # design: a detection is the goal at IoU >= this with its mask
 
     def __post_init__(self) -> None:
+        if self.recognition not in RECOGNITION_MODES:
+            raise ValueError(
+                f"AgentConfig.recognition must be one of {RECOGNITION_MODES}, "
+                f"got {self.recognition!r}"
+            )
+        if self.loops is not None and self.loops not in LOOP_MODES:
+            raise ValueError(f"AgentConfig.loops must be one of {LOOP_MODES}, got {self.loops!r}")
+        if self.loops in ("tslc", "off") and self.loops != self.loop_mode():
+            raise ValueError(
+                f"AgentConfig.loops={self.loops!r} contradicts use_tslc={self.use_tslc} "
+                "(leave loops None, or set 'oracle')"
+            )
+        if not 0.0 < float(self.recognition_iou) <= 1.0:
+            raise ValueError(
+                f"AgentConfig.recognition_iou must be in (0, 1], got {self.recognition_iou!r}"
+            )
         if int(self.perception_interval_steps) < 1:
             raise ValueError(
                 "AgentConfig.perception_interval_steps must be >= 1, got "
@@ -120,6 +152,16 @@ class AgentConfig:
                 raise ValueError(
                     f"AgentConfig.{name} must be a {want.__name__}, got {getattr(self, name)!r}"
                 )
+
+    def loop_mode(self) -> str:
+        """``loops`` resolved: ``"oracle"`` when set, else ``"tslc"`` with ``use_tslc`` and
+        ``"off"`` without (the four Table II configurations keep their behaviour).
+
+        Introduced in notebook 06.
+        """
+        if self.loops == "oracle":
+            return "oracle"
+        return "tslc" if self.use_tslc else "off"
 
     def verify_threshold(self) -> float:
         """``navigator.verify_score``, or the train-calibrated value of the perception when it
@@ -170,11 +212,55 @@ class AgentConfig:
 
     @classmethod
     def ablation(cls, name: str, **overrides) -> AgentConfig:
-        """Return the configuration ``name`` in :data:`ABLATIONS` (baseline, term, tslc, full).
+        """Return the configuration ``name``: an ablation of :data:`ABLATIONS` (baseline, term,
+        tslc, full), optionally with oracle suffixes (:data:`ORACLE_SUFFIXES`:
+        ``full+rec_oracle``, ``baseline+rec_oracle+loops_oracle``).
 
         ``overrides`` are :class:`AgentConfig` fields (``detector=DetectorConfig("learned")``).
         """
-        if name not in ABLATIONS:
-            raise ValueError(f"unknown ablation {name!r}; expected one of {ABLATIONS}")
-        base = cls(**overrides)
-        return replace(base, use_term=name in ("term", "full"), use_tslc=name in ("tslc", "full"))
+        ablation, axes = parse_config_name(name)
+        base = cls(**{**overrides, **axes})
+        return replace(
+            base, use_term=ablation in ("term", "full"), use_tslc=ablation in ("tslc", "full")
+        )
+
+
+def parse_config_name(name: str) -> tuple[str, dict[str, str]]:
+    """``(ablation, {field: value})`` of a configuration name (:meth:`AgentConfig.ablation`).
+
+    Raises
+    ------
+    ValueError
+        An unknown ablation or suffix, or a suffix given twice.
+
+    Introduced in notebook 06.
+    """
+    ablation, *suffixes = str(name).split("+")
+    if ablation not in ABLATIONS:
+        raise ValueError(f"unknown ablation {ablation!r} in {name!r}; expected one of {ABLATIONS}")
+    axes: dict[str, str] = {}
+    for sfx in suffixes:
+        if sfx not in ORACLE_SUFFIXES or ORACLE_SUFFIXES[sfx][0] in axes:
+            raise ValueError(
+                f"configuration {name!r}: suffix {sfx!r} unknown or repeated; expected "
+                f"+{' / +'.join(ORACLE_SUFFIXES)}, each at most once"
+            )
+        key, value = ORACLE_SUFFIXES[sfx]
+        axes[key] = value
+    return ablation, axes
+
+
+def config_name(ablation: str, recognition: str = "detector", loops: str | None = None) -> str:
+    """The labelled name of an ablation with its oracle axes (inverse of
+    :func:`parse_config_name`): ``config_name("full", "oracle", "oracle")`` is
+    ``"full+rec_oracle+loops_oracle"``.
+
+    Introduced in notebook 06.
+    """
+    name = str(ablation)
+    if recognition == "oracle":
+        name += "+rec_oracle"
+    if loops == "oracle":
+        name += "+loops_oracle"
+    parse_config_name(name)
+    return name

@@ -58,6 +58,8 @@ def new_log(config, encoder: str, seed: int, goal_graph: dict[str, Any], goal_s:
             "encoder": encoder,
             "perception": config.detector.name,
             "verify_score": config.verify_threshold(),
+            "recognition": config.recognition,
+            "loops": config.loop_mode(),
         },
         perception=config.detector.name,
         seed=int(seed),
@@ -78,6 +80,7 @@ def step_record(
     n_nodes: int,
     ms: dict[str, float],
     loop: LoopEvent | None,
+    mode: str = "exploring",
 ) -> StepRecord:
     """The :class:`StepRecord` of one step.
 
@@ -93,6 +96,7 @@ def step_record(
     n_nodes : int, scene-graph size
     ms : dict of part -> milliseconds
     loop : LoopEvent or None
+    mode : str, the navigator's mode after the decision (:data:`t2nav.core.record.MODES`)
 
     Introduced in notebook 05.
     """
@@ -110,6 +114,7 @@ def step_record(
         ms=ms,
         loop=loop,
         final_guess=decision.final_guess,
+        mode=mode,
     )
 
 

@@ -23,15 +23,25 @@ __all__ = [
     "RECORD_SCHEMA",
     "AgentLog",
     "EpisodeRecord",
+    "LEGACY_MODE",
     "LoopEvent",
+    "MODES",
     "STOP_KINDS",
     "RunTimings",
     "StepRecord",
     "Verification",
 ]
 
-#: Version of the record schema; bump when a field changes meaning.
-RECORD_SCHEMA = 2
+#: Version of the record schema; bump when a field changes meaning. Schema 3 adds
+#: ``StepRecord.mode``; a schema-2 record is still read, its steps' mode :data:`LEGACY_MODE`.
+RECORD_SCHEMA = 3
+
+#: The navigator's modes, one per step (``StepRecord.mode``): heading for frontiers, walking to
+#: a targeted candidate, framing and judging it within the stop distance, the final guess.
+MODES = ("exploring", "approaching", "verifying", "final_guess")
+
+#: The mode of a step read from a schema-2 record, which did not log it.
+LEGACY_MODE = "unknown"
 
 #: How an episode ended: STOP after a passed verification, STOP on the final guess (no
 #: threshold), or no STOP at all (step budget spent).
@@ -100,6 +110,8 @@ class StepRecord:
     ms : dict of part name -> float, wall time of each part of the step, milliseconds
     loop : LoopEvent or None, the detection made at this step
     final_guess : int or None, the node chosen as final guess at this step
+    mode : str, the navigator's mode after this step's decision, one of :data:`MODES`
+        (:data:`LEGACY_MODE` only in a record read from schema 2)
 
     Introduced in notebook 05.
     """
@@ -116,6 +128,11 @@ class StepRecord:
     ms: dict[str, float]
     loop: LoopEvent | None = None
     final_guess: int | None = None
+    mode: str = "exploring"
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES and self.mode != LEGACY_MODE:
+            raise ValueError(f"StepRecord.mode must be one of {MODES}, got {self.mode!r}")
 
 
 @dataclass
@@ -248,9 +265,10 @@ class EpisodeRecord:
     def from_dict(cls, doc: dict[str, Any], source: str = "record") -> EpisodeRecord:
         """Inverse of :meth:`to_dict`; ``source`` (e.g. a file name) goes into errors."""
         schema = doc.get("schema")
-        if schema != RECORD_SCHEMA:
+        if schema not in (2, RECORD_SCHEMA):
             raise ValueError(
                 f"{source}: field 'schema' is {schema!r}; this kit reads schema {RECORD_SCHEMA}"
+                " (and 2)"
             )
         try:
             a = dict(doc["agent"])
@@ -261,6 +279,8 @@ class EpisodeRecord:
                 s["subgoal"] = _tuple(s.get("subgoal"))
                 if s.get("loop") is not None:
                     s["loop"] = _loop_event(s["loop"])
+                if schema == 2:
+                    s["mode"] = LEGACY_MODE
                 steps.append(StepRecord(**s))
             agent = AgentLog(
                 steps=steps,

@@ -28,6 +28,11 @@ Decision rules (documented choices)
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
   the matched region is blacklisted in frontier scoring and the frontier re-selected).
+- **Mode** (:attr:`Navigator.mode`, logged per step as ``StepRecord.mode``): after each
+  decision, ``final_guess`` once the final guess began, else ``exploring`` without a target,
+  ``verifying`` with the target within ``stop_distance_m`` (framing, judging, stopping) and
+  ``approaching`` farther away. Loop truth labels revisits with it
+  (:mod:`t2nav.evaluation.metrics.loops`).
 - Determinism: no randomness is used except a seeded generator for the escape turn of a stuck
   agent; every tie is broken by index.
 
@@ -81,6 +86,9 @@ class Navigator:
     target : int or None, the candidate node approached
     rejected : set of int, candidates verified as wrong or given up
     final_guess : bool, the agent is on its final guess
+    mode : str, one of :data:`t2nav.core.record.MODES`, set by each :meth:`decide`
+    score_filter : callable or None, maps the final guess's candidate scores (node id ->
+        score) to others (the agent's recognition oracle sets it; None otherwise)
     blacklist : Blacklist, TSLC's loop regions
     loop_response : LoopResponse, what a loop detection does (``config.loop_response``)
     explorer : FrontierExplorer, the exploration frontier
@@ -126,6 +134,8 @@ class Navigator:
         self.target_since = 0
         self.turns_to_find = 0
         self.final_guess = False
+        self.mode = "exploring"
+        self.score_filter = None  # recognition oracle: candidate scores -> the truth
         self.driver = FieldFollower(
             planner, config.replan_interval_steps, config.inflate_m, seed=seed
         )
@@ -176,7 +186,17 @@ class Navigator:
         xy = pose[:2]
         d = self._decide(step, pose, xy, scores, match)
         self.driver.record(d.action, xy)
+        self.mode = self._mode(xy)
         return d
+
+    def _mode(self, xy: np.ndarray) -> str:
+        """The mode after a decision (see the module docstring)."""
+        if self.final_guess:
+            return "final_guess"
+        if self.target is None:
+            return "exploring"
+        near = float(np.hypot(*(self._target_xy() - xy))) <= self.config.stop_distance_m
+        return "verifying" if near else "approaching"
 
     def _decide(self, step, pose, xy, scores, match) -> Decision:
         if self.config.init_spin and step < self.full_turn:
@@ -287,6 +307,8 @@ class Navigator:
         best = {k: max(v[0], self.reject_scores.get(k, 0.0)) for k, v in all_scores.items()}
         if self.beliefs.use_term:
             best = {k: max(v, self.beliefs.belief(k, 0.0)) for k, v in best.items()}
+        if self.score_filter is not None:
+            best = self.score_filter(best)
         self.final_guess = True
         self.target = best_candidate(best)
         self.rejected.discard(self.target)

@@ -16,6 +16,13 @@ A detector decides only at signature steps; the decision at step ``t`` is scored
 the revisits since the previous decision, ``(t - window, t]`` (:func:`decision_labels`, with
 ``window`` = the signature interval ``TSLCConfig.interval_steps``, 10 steps).
 
+That label is **lenient**: it ignores which stored place the detector matched. A detection is
+**strictly** true (:func:`strict_labels`) only when the place it matched (the position of its
+matched signature's step) lies within ``r`` (the same 1.0 m return radius, the success
+distance) of a revisit step in its window; a mask restricts the revisits that count (the
+evaluation counts only those made while exploring, so that purposeful returns to a candidate
+are not loops to detect). :func:`strict_pr_counts` scores decisions that way.
+
 Introduced in notebook 03.
 """
 
@@ -32,6 +39,8 @@ __all__ = [
     "decision_labels",
     "pr_counts",
     "pr_summary",
+    "strict_labels",
+    "strict_pr_counts",
     "true_revisits",
 ]
 
@@ -126,3 +135,69 @@ def pr_summary(counts: dict[str, int]) -> dict[str, float | None]:
     rc = tp / (tp + fn) if tp + fn else None
     f1 = 2 * tp / (2 * tp + fp + fn) if tp + fp + fn else None
     return {"precision": p, "recall": rc, "f1": f1}
+
+
+def strict_labels(
+    revisits,
+    positions_xz,
+    steps,
+    matched_steps,
+    window: int = TSLCConfig.interval_steps,
+    r: float = REVISIT_RADIUS_M,
+) -> np.ndarray:
+    """Strict truth of each detection: a revisit step ``u`` in ``(t - window, t]`` lies within
+    ``r`` of the matched place ``positions_xz[m]``.
+
+    Parameters
+    ----------
+    revisits : (T,) bool array, the revisit steps that count (e.g. exploring ones only)
+    positions_xz : (T, 2) float array, ground-plane positions, metres
+    steps : (n,) int array, detection steps ``t``
+    matched_steps : (n,) int array, steps ``m`` of the matched signatures (-1: none)
+    window : int, steps since the previous decision
+    r : float, metres
+
+    Returns
+    -------
+    (n,) bool array.
+
+    Introduced in notebook 03.
+    """
+    rv = np.asarray(revisits, dtype=bool)
+    p = np.asarray(positions_xz, dtype=np.float64).reshape(-1, 2)
+    if len(p) != len(rv):
+        raise ValueError(f"strict_labels: {len(rv)} revisit flags but {len(p)} positions")
+    t = np.asarray(steps, dtype=int).reshape(-1)
+    m = np.asarray(matched_steps, dtype=int).reshape(-1)
+    if t.shape != m.shape:
+        raise ValueError(f"strict_labels: {t.size} steps but {m.size} matched steps")
+    out = np.zeros(t.size, dtype=bool)
+    for i, (ti, mi) in enumerate(zip(t, m)):
+        if not 0 <= mi < len(p):
+            continue
+        hi = min(int(ti), len(rv) - 1)
+        u = np.arange(max(hi - window + 1, 0), hi + 1)
+        u = u[rv[u]]
+        out[i] = bool(u.size) and bool((np.hypot(*(p[u] - p[mi]).T) <= r).any())
+    return out
+
+
+def strict_pr_counts(detected, strict, labels) -> dict[str, int]:
+    """Counts of decisions scored strictly: true positives detect with a strict label
+    (:func:`strict_labels`), false positives detect without one, false negatives are
+    windows with a revisit (``labels``, :func:`decision_labels`) not strictly detected.
+
+    ``detected``, ``strict`` and ``labels`` are (n,) bool arrays; returns
+    ``{"tp", "fp", "fn", "n"}`` as :func:`pr_counts`.
+
+    Introduced in notebook 03.
+    """
+    det = np.asarray(detected, dtype=bool)
+    hit = det & np.asarray(strict, dtype=bool)
+    lab = np.asarray(labels, dtype=bool)
+    return {
+        "tp": int(hit.sum()),
+        "fp": int((det & ~hit).sum()),
+        "fn": int((lab & ~hit).sum()),
+        "n": int(det.size),
+    }

@@ -7,7 +7,9 @@ as the cache, its git provenance). :func:`calibration_line` is the job's ``line_
 episode's ordinary result line plus ``"calibration"``, what the sweeps replay exactly
 (:func:`replay_data`): every verification check with its unrounded score and the geodesic
 distance from the agent to the goal at that step, the cumulative path length per step, the
-ground-truth revisits and the TSLC signature table of the path.
+ground-truth revisits, the ground-plane positions and the agent's mode per position (for the
+strict, exploring-mode loop truth, :func:`t2nav.topology.revisits.strict_labels`) and the TSLC
+signature table of the path.
 
 Introduced in notebook 06.
 """
@@ -20,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from t2nav.evaluation.metrics.loops import position_modes
 from t2nav.evaluation.runs.episode import play, result_line
 from t2nav.topology.revisits import true_revisits
 from t2nav.topology.sweep import SignatureRow, signature_table
@@ -74,11 +77,22 @@ def calibration_line(job, world, episode, distractors=0, data_hash="", provenanc
     line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
     d0 = float(world.geodesic_distance_to_goal(pos[0]))
     revisits = true_revisits(pos[:, [0, 2]])  # the one definition (its defaults)
-    line["calibration"] = encode_run(d0, checks, step, revisits, table, len(record.actions))
+    line["calibration"] = encode_run(
+        d0,
+        checks,
+        step,
+        revisits,
+        table,
+        len(record.actions),
+        xz=pos[:, [0, 2]],
+        modes=position_modes(record),
+    )
     return line
 
 
-def encode_run(d0: float, checks, path, revisits, table, steps: int | None = None) -> dict:
+def encode_run(
+    d0: float, checks, path, revisits, table, steps: int | None = None, xz=None, modes=None
+) -> dict:
     """The replay data of one run as JSON (exact: floats keep every digit).
 
     Parameters
@@ -89,10 +103,18 @@ def encode_run(d0: float, checks, path, revisits, table, steps: int | None = Non
     revisits : (T,) bool array, ground-truth revisit steps (:func:`true_revisits`'s defaults)
     table : list of :class:`~t2nav.topology.sweep.SignatureRow`
     steps : actions taken (default ``T - 1``)
+    xz : (T, 2) float array, ground-plane world positions, m (optional; rounded to 0.1 mm)
+    modes : (T,) str, the agent's mode per position (optional)
 
     Introduced in notebook 06.
     """
+    extra = {}
+    if xz is not None:
+        extra["xz"] = [[round(float(a), 4), round(float(b), 4)] for a, b in np.asarray(xz)]
+    if modes is not None:
+        extra["modes"] = [str(m) for m in modes]
     return {
+        **extra,
         "d0": _num(d0),
         "checks": [[int(t), float(s), bool(fg), _num(d)] for t, s, fg, d in checks],
         "path": [float(x) for x in path],
@@ -120,7 +142,9 @@ def replay_data(line: dict) -> dict:
     dict with ``config``, ``key``, ``category``, ``d0`` (m), ``checks`` (list of (t, score,
     final_guess, distance m)), ``path`` ((T,) float array, cumulative path length per step,
     m), ``revisits`` ((T,) bool array), ``table`` (list of
-    :class:`~t2nav.topology.sweep.SignatureRow`) and ``steps``.
+    :class:`~t2nav.topology.sweep.SignatureRow`), ``steps``, and, for lines that carry them,
+    ``xz`` ((T, 2) float array, m) and ``exploring`` ((T,) bool array: mode exploring);
+    both None otherwise (lines written before issue 18).
 
     Introduced in notebook 06.
     """
@@ -148,4 +172,6 @@ def replay_data(line: dict) -> dict:
         "revisits": revisits,
         "table": table,
         "steps": int(c["steps"]),
+        "xz": np.asarray(c["xz"], dtype=float) if "xz" in c else None,
+        "exploring": np.asarray(c["modes"]) == "exploring" if "modes" in c else None,
     }

@@ -14,6 +14,11 @@ exactly and without rerunning:
   setting) and scored against ground-truth revisits (:mod:`t2nav.topology.revisits`: within
   1.0 m of a place visited >= 30 steps earlier after > 2 m away, counted over the steps since
   the previous signature); the paper's setting (theta_w 2.0, guards 0 / 0) is shown beside.
+  Two truths (``truth``): ``"strict"`` (primary, issue 18) counts only revisits made while
+  exploring, and a detection is true only when the place it matched lies within 1.0 m of such
+  a revisit in its window (:func:`t2nav.topology.revisits.strict_labels`); ``"lenient"`` (the
+  earlier truth) counts any revisit in the window. ``t2nav calibrate`` chooses on the strict
+  truth and reports the lenient choice beside it.
 
 Introduced in notebook 06.
 """
@@ -26,7 +31,13 @@ from collections import defaultdict
 import numpy as np
 
 from t2nav.navigation.verification import replay_threshold
-from t2nav.topology.revisits import decision_labels, pr_counts, pr_summary
+from t2nav.topology.revisits import (
+    decision_labels,
+    pr_counts,
+    pr_summary,
+    strict_labels,
+    strict_pr_counts,
+)
 from t2nav.topology.sweep import table_decisions
 
 VERIFY_GRID = tuple(round(0.30 + 0.025 * i, 3) for i in range(27))  # 0.30 .. 0.95
@@ -36,6 +47,7 @@ EXCLUDE_GRID = (0, 3, 6, 9, 12)
 PAPER_TSLC = (2.0, 0, 0)
 F1_TOLERANCE = 0.02
 SUCCESS_M = 1.0
+TRUTHS = ("strict", "lenient")
 
 
 def verify_rows(runs: list[dict]) -> list[dict]:
@@ -84,22 +96,46 @@ def choose_verify(rows: list[dict], configs: list[str]) -> float:
     return max(rows, key=key)["verify_score"]
 
 
-def tslc_rows(runs: list[dict], tau: float, interval: int) -> list[dict]:
-    """P / R / F1 of every TSLC setting on the trajectories up to the stop at ``tau``.
+def tslc_rows(runs: list[dict], tau: float, interval: int, truth: str = "strict") -> list[dict]:
+    """P / R / F1 of every TSLC setting on the trajectories up to the stop at ``tau``, against
+    the ``truth`` of :data:`TRUTHS` (see the module docstring).
+
+    Raises
+    ------
+    ValueError
+        An unknown ``truth``, or ``"strict"`` on runs without positions and modes.
 
     Introduced in notebook 06.
     """
+    if truth not in TRUTHS:
+        raise ValueError(f"tslc_rows: truth must be one of {TRUTHS}, got {truth!r}")
     cut = []
     for r in runs:
         t, _, _ = replay_threshold(r["checks"], tau, SUCCESS_M)
         end = r["steps"] if t is None else t
-        cut.append(([row for row in r["table"] if row.step <= end], r["revisits"][: end + 1]))
+        table = [row for row in r["table"] if row.step <= end]
+        rv, xz = r["revisits"][: end + 1], None
+        if truth == "strict":
+            if r.get("xz") is None or r.get("exploring") is None:
+                raise ValueError(
+                    f"run {r.get('key')!r}: no positions / modes for the strict loop truth "
+                    "(calibration lines written before issue 18); rerun t2nav calibrate"
+                )
+            rv = rv & r["exploring"][: end + 1]
+            xz = r["xz"][: end + 1]
+        cut.append((table, rv, xz))
     rows = []
     for theta, mf, ex in itertools.product(THETA_GRID, MIN_FEATURES_GRID, EXCLUDE_GRID):
         counts, fired, n_det = {"tp": 0, "fp": 0, "fn": 0, "n": 0}, 0, 0
-        for table, rv in cut:
-            steps, det, _ = table_decisions(table, theta, mf, ex)
-            c = pr_counts(det, decision_labels(rv, steps, interval))
+        for table, rv, xz in cut:
+            steps, det, matched = table_decisions(table, theta, mf, ex)
+            labels = decision_labels(rv, steps, interval)
+            if xz is None:
+                c = pr_counts(det, labels)
+            else:
+                m_steps = np.array([table[j].step if j >= 0 else -1 for j in matched], dtype=int)
+                strict = strict_labels(rv, xz, steps, m_steps, interval)
+                c = strict_pr_counts(det, strict, labels)
             for k in counts:
                 counts[k] += c[k]
             fired += int(det.any())

@@ -62,6 +62,7 @@ def print_tables(doc: dict) -> None:
         prf = f"{_fmt(a['precision'])} {_fmt(a['recall'])} {_fmt(a['f1'])}"
         print(f"{r['verify_score']:.3f}{srs}  {prf}  {kinds}")
     print(f"chosen verify_score = {doc['verify_score']} (the old stop_score was 0.55)\n")
+    print(f"TSLC against the {doc.get('tslc_truth', 'lenient')} truth")
     print("TSLC (theta_w, min_features, exclude_recent): P R F1 detections episodes_fired")
     best = doc["tslc_chosen"]
     for r in doc["tslc"]:
@@ -153,7 +154,9 @@ def main(argv: list[str] | None = None) -> int:
     runs = [replay_data(by_config[c][i]) for i in range(len(eps)) for c in configs]
     vrows = verify_rows(runs)
     tau = choose_verify(vrows, configs)
-    trows = tslc_rows(runs, tau, config_value(job.agent_config, "tslc.interval_steps"))
+    interval = config_value(job.agent_config, "tslc.interval_steps")
+    trows = tslc_rows(runs, tau, interval, truth="strict")
+    lrows = tslc_rows(runs, tau, interval, truth="lenient")
     commits = sorted({str(ln["git_commit"] or "unknown") for ln in lines})
     doc = {
         "split": args.split,
@@ -169,12 +172,17 @@ def main(argv: list[str] | None = None) -> int:
         "steps": int(sum(r["steps"] for r in runs)),
         "verify": vrows,
         "verify_score": tau,
+        "tslc_truth": "strict (exploring-mode revisits, matched place within 1.0 m)",
         "tslc": trows,
         "tslc_chosen": choose_tslc(trows),
         "tslc_paper": next(r for r in trows if setting(r) == PAPER_TSLC),
+        "tslc_lenient": lrows,
+        "tslc_chosen_lenient": choose_tslc(lrows),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(doc, indent=1))
     print_tables(doc)
+    lc = doc["tslc_chosen_lenient"]
+    print(f"lenient truth (any revisit in the window) chooses {setting(lc)}: F1 {_fmt(lc['f1'])}")
     print(f"\n{len(runs)} runs, {doc['steps']} steps in {wall:.0f} s; wrote {args.out}")
     return 0

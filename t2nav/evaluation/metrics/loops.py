@@ -18,6 +18,25 @@ agree by construction):
   :func:`t2nav.topology.revisits.decision_labels`); an event is **detected** when one of its
   steps lies in such a window of some detection.
 
+Those are the **lenient** figures. Issue 18 adds the **primary** ones, which separate wasted
+exploration from purposeful returns (the final guess goes back to its candidate; a rejected
+candidate is approached again):
+
+- Each revisit step is labelled with the agent's **mode** at that step (``StepRecord.mode``:
+  exploring, approaching, verifying, final_guess; the last position, after the last action,
+  takes the last step's mode). Revisit steps split into **mode events**: maximal runs of
+  consecutive revisit steps in one mode (``events_by_mode``; their sum is at least the
+  number of lenient events, as a run that changes mode splits).
+- A detection is **strictly true** when a revisit step made while **exploring** lies in its
+  window within ``r`` (= ``REVISIT_RADIUS_M``, 1.0 m, the return radius of the revisit
+  definition and the success distance) of the place it matched: the world position of its
+  matched signature's step (``LoopEvent.matched_step``; the signature was taken there).
+- An exploring event is **detected** (strictly) when one of its steps is such a strict hit of
+  some detection.
+
+Primary precision = strict true detections / detections; primary recall = strictly detected
+exploring events / exploring events.
+
 Agent step ``t`` acts from ``positions[t]`` (the record holds the start first).
 
 Introduced in notebook 06.
@@ -25,21 +44,31 @@ Introduced in notebook 06.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from t2nav.core.record import MODES, EpisodeRecord
 from t2nav.topology.config import TSLCConfig
 from t2nav.topology.revisits import (
     AWAY_M,
     MIN_GAP_STEPS,
     REVISIT_RADIUS_M,
     decision_labels,
+    strict_labels,
     true_revisits,
 )
 
-__all__ = ["LoopTruth", "loop_events", "loop_truth", "revisit_steps"]
+__all__ = [
+    "LoopTruth",
+    "loop_events",
+    "loop_truth",
+    "position_modes",
+    "record_loop_truth",
+    "revisit_steps",
+]
 
 
 @dataclass(frozen=True)
@@ -53,6 +82,12 @@ class LoopTruth:
     detections : int, loop detections made
     detections_true : int, detections with a revisit step in their window
     events_detected : int, events with a step in the window of some detection
+    events_by_mode : dict mode -> int, mode events (None without modes)
+    events_exploring : int, exploring mode events (None without modes)
+    events_detected_exploring : int, exploring events strictly detected (None without
+        modes or matched steps)
+    detections_true_strict : int, strictly true detections (None without modes or matched
+        steps)
 
     Introduced in notebook 06.
     """
@@ -62,6 +97,10 @@ class LoopTruth:
     detections: int
     detections_true: int
     events_detected: int
+    events_by_mode: dict[str, int] | None = None
+    events_exploring: int | None = None
+    events_detected_exploring: int | None = None
+    detections_true_strict: int | None = None
 
 
 def _xz(positions) -> np.ndarray:
@@ -106,7 +145,11 @@ def loop_events(steps: Sequence[int]) -> list[tuple[int, int]]:
 
 
 def loop_truth(
-    positions, detection_steps: Sequence[int], window: int = TSLCConfig.interval_steps
+    positions,
+    detection_steps: Sequence[int],
+    window: int = TSLCConfig.interval_steps,
+    matched_steps: Sequence[int] | None = None,
+    modes: Sequence[str] | None = None,
 ) -> LoopTruth:
     """Ground-truth revisits of ``positions`` and the match of ``detection_steps`` to them.
 
@@ -115,6 +158,10 @@ def loop_truth(
     positions : (T + 1, 3) world positions in metres, the start first
     detection_steps : steps ``t`` of the loop detections (``LoopEvent.t``)
     window : int, a detection at ``t`` matches the revisits of ``(t - window, t]``
+    matched_steps : steps of the detections' matched signatures (``LoopEvent.matched_step``),
+        optional; with ``modes``, the strict figures
+    modes : (T + 1,) str, the agent's mode at each position (:func:`position_modes`),
+        optional; the mode events
 
     Introduced in notebook 06.
     """
@@ -122,11 +169,68 @@ def loop_truth(
     rv = true_revisits(xz)
     rev = np.flatnonzero(rv).astype(np.int64)
     events = loop_events(rev)
-    det = np.asarray(sorted(int(t) for t in detection_steps), dtype=np.int64)
+    order = np.argsort(np.asarray(detection_steps, dtype=np.int64), kind="stable")
+    det = np.asarray(detection_steps, dtype=np.int64)[order]
     true = int(decision_labels(rv, det, window).sum()) if det.size else 0
     hit = np.zeros(len(rv), dtype=bool)  # steps inside some detection's window
     for t in np.clip(det, -1, len(rv) - 1):  # clipped as decision_labels clips
         hit[max(int(t) - window + 1, 0) : int(t) + 1] = True
     hit &= rv
     detected = sum(bool(hit[a : b + 1].any()) for a, b in events)
-    return LoopTruth(rev, events, int(det.size), true, int(detected))
+    out = LoopTruth(rev, events, int(det.size), true, int(detected))
+    if modes is None:
+        return out
+    modes = [str(m) for m in modes]
+    if len(modes) != len(rv):
+        raise ValueError(f"loop_truth: {len(modes)} modes for {len(rv)} positions")
+    by_mode = {m: 0 for m in MODES}
+    for a, b in events:
+        for k in range(a, b + 1):
+            if k == a or modes[k] != modes[k - 1]:
+                by_mode[modes[k]] = by_mode.get(modes[k], 0) + 1
+    explore = rv & (np.asarray(modes) == "exploring")
+    ex_events = loop_events(np.flatnonzero(explore))
+    out = dataclasses.replace(out, events_by_mode=by_mode, events_exploring=len(ex_events))
+    if matched_steps is None:
+        return out
+    matched = np.asarray(matched_steps, dtype=np.int64)[order]
+    if matched.shape != det.shape:
+        raise ValueError(f"loop_truth: {matched.size} matched steps for {det.size} detections")
+    strict = strict_labels(explore, xz, det, matched, window)
+    shit = np.zeros(len(rv), dtype=bool)  # exploring revisit steps strictly hit
+    for t, m in zip(np.clip(det, -1, len(rv) - 1), matched):
+        if not 0 <= m < len(rv):
+            continue
+        u = np.arange(max(int(t) - window + 1, 0), int(t) + 1)
+        u = u[explore[u]]
+        shit[u[np.hypot(*(xz[u] - xz[m]).T) <= REVISIT_RADIUS_M]] = True
+    found = sum(bool(shit[a : b + 1].any()) for a, b in ex_events)
+    return dataclasses.replace(
+        out, events_detected_exploring=int(found), detections_true_strict=int(strict.sum())
+    )
+
+
+def position_modes(record: EpisodeRecord) -> list[str]:
+    """The agent's mode at each of the record's ``T + 1`` positions: step ``t``'s mode for
+    ``positions[t]``, the last step's for the final position (``"exploring"`` without steps).
+
+    Introduced in notebook 06.
+    """
+    modes = [s.mode for s in record.agent.steps]
+    return modes + [modes[-1] if modes else "exploring"]
+
+
+def record_loop_truth(record: EpisodeRecord, window: int = TSLCConfig.interval_steps) -> LoopTruth:
+    """:func:`loop_truth` of an episode record: its positions, detections, matched steps and
+    step modes.
+
+    Introduced in notebook 06.
+    """
+    ev = record.agent.loop_detections
+    return loop_truth(
+        record.positions,
+        [e.t for e in ev],
+        window,
+        matched_steps=[e.matched_step for e in ev],
+        modes=position_modes(record),
+    )

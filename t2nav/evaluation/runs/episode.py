@@ -13,6 +13,9 @@
   last accepted verification), ``lookalike`` the episode's ``info["lookalike"]`` (False when
   absent), the loop ground truth from the world positions (:mod:`t2nav.evaluation.metrics.loops`),
   and ``git_commit`` / ``tree_clean`` as recorded when the run started.
+- **Oracle axes**: ``recognition`` and ``loops`` are the job's, resolved (never left to a
+  default); the loop truth includes its strict, exploring-mode figures
+  (:func:`t2nav.evaluation.metrics.loops.record_loop_truth`).
 - **Logs** (optional, ``EvalJob.log_dir``): the slimmed record (:mod:`t2nav.evaluation.runs.logs`).
 
 Introduced in notebook 06.
@@ -27,7 +30,7 @@ import numpy as np
 
 from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.metrics.episode import record_metrics
-from t2nav.evaluation.metrics.loops import loop_truth
+from t2nav.evaluation.metrics.loops import record_loop_truth
 from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.lines import inference_backends, make_line, package_versions
 from t2nav.evaluation.runs.logs import write_log
@@ -126,7 +129,7 @@ def result_line(
     """
     key = episode_key(episode)
     m = record_metrics(world, record)
-    loops = loop_truth(record.positions, [e.t for e in record.agent.loop_detections])
+    loops = record_loop_truth(record)
     provenance = provenance or {}
     info = getattr(episode, "info", None) or {}
     return make_line(
@@ -138,11 +141,17 @@ def result_line(
         config_hash=job.config_hash,
         seed=int(job.seed),
         perception=job.perception,
+        recognition=job.recognition,
+        loops=job.loops,
         stop_kind=stop_kind(record),
         loop_detections=loops.detections,
         loop_detections_true=loops.detections_true,
         loop_true_events=len(loops.events),
         loop_events_detected=loops.events_detected,
+        loop_true_events_exploring=loops.events_exploring,
+        loop_events_detected_exploring=loops.events_detected_exploring,
+        loop_detections_true_strict=loops.detections_true_strict,
+        loop_true_events_by_mode=loops.events_by_mode,
         distractors=int(distractors),
         lookalike=bool(info.get("lookalike", False)),
         data_hash=str(data_hash),

@@ -9,6 +9,13 @@ the agent configuration only (:data:`PERCEPTION_KEY`): the job reads it from the
 (:attr:`EvalJob.perception`) and derives the world's id pass from it
 (:attr:`EvalJob.render_ids`, passed to the world factory), so there is nothing to cross-check.
 
+**Component oracles** (``recognition`` / ``loops`` = ``"oracle"``, named by the configuration's
+suffixes ``+rec_oracle`` / ``+loops_oracle``): :func:`build_job` runs such a configuration
+through :func:`t2nav.evaluation.runs.oracles.oracle_episode`, the only episode function that
+opens the agent's oracle channel; the recognition oracle needs the id pass for its goal
+masks, so the world renders it, and the channel's wrapper strips it before a learned agent
+sees a frame.
+
 Introduced in notebook 06.
 """
 
@@ -29,6 +36,7 @@ from t2nav.evaluation.runs.datasets import (
 )
 from t2nav.evaluation.runs.episode import run_one
 from t2nav.evaluation.runs.lines import config_hash
+from t2nav.evaluation.runs.oracles import oracle_episode
 from t2nav.evaluation.runs.worlds import minihouse_world, t2nav_agent, world_factory
 from t2nav.perception.components import ID_READERS
 from t2nav.worlds.config import WorldConfig
@@ -99,10 +107,26 @@ class EvalJob:
         return str(config_value(self.agent_config, PERCEPTION_KEY))
 
     @property
+    def recognition(self) -> str:
+        """The recognition axis (``"detector"`` or ``"oracle"``; ``"detector"`` for an agent
+        configuration without the field)."""
+        return str(getattr(self.agent_config, "recognition", "detector"))
+
+    @property
+    def loops(self) -> str:
+        """The loop axis (``"tslc"``, ``"oracle"`` or ``"off"``; from ``use_tslc`` for an agent
+        configuration without ``loop_mode``)."""
+        mode = getattr(self.agent_config, "loop_mode", None)
+        if callable(mode):
+            return str(mode())
+        return "tslc" if getattr(self.agent_config, "use_tslc", False) else "off"
+
+    @property
     def render_ids(self) -> bool:
-        """Whether the world renders its id pass: only for a detector that reads it
-        (:data:`t2nav.perception.components.ID_READERS`)."""
-        return self.perception in ID_READERS
+        """Whether the world renders its id pass: for a detector that reads it
+        (:data:`t2nav.perception.components.ID_READERS`), and for the recognition oracle's
+        goal masks (never shown to a learned agent: :mod:`t2nav.evaluation.runs.oracles`)."""
+        return self.perception in ID_READERS or self.recognition == "oracle"
 
     @property
     def config_hash(self) -> str:
@@ -203,5 +227,14 @@ def build_job(
         world_factory=world_factory(name),
         world_kwargs=kwargs,
         agent_factory=t2nav_agent,
+        episode_fn=oracle_episode if "oracle" in job_axes(agent_config) else run_episode,
         log_dir=log_dir,
     )
+
+
+def job_axes(agent_config) -> tuple[str, str]:
+    """``(recognition, loops)`` of an :class:`~t2nav.agent.config.AgentConfig`.
+
+    Introduced in notebook 06.
+    """
+    return str(agent_config.recognition), str(agent_config.loop_mode())

@@ -22,6 +22,11 @@ here, each for a reason:
 - **Schema 2** adds ``perception``, ``stop_kind``, ``lookalike``, the loop ground truth
   (:mod:`t2nav.evaluation.metrics.loops`), ``git_commit`` and ``tree_clean``; files of another
   schema are refused when read (:func:`t2nav.evaluation.runs.files.read_results`).
+- **Oracle axes and loop truth by mode** (issue 18): ``recognition`` (``detector`` |
+  ``oracle``) and ``loops`` (``tslc`` | ``oracle`` | ``off``) name the component-oracle axes
+  explicitly on every line; ``loop_true_events_exploring``, ``loop_events_detected_exploring``,
+  ``loop_detections_true_strict`` and ``loop_true_events_by_mode`` are the strict,
+  exploring-mode loop truth of :mod:`t2nav.evaluation.metrics.loops`.
 - **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
   (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
 
@@ -53,6 +58,8 @@ FIELDS = (
     "split",
     "config",
     "perception",
+    "recognition",
+    "loops",
     "config_hash",
     "seed",
     "success_1m",
@@ -69,6 +76,10 @@ FIELDS = (
     "loop_detections_true",
     "loop_true_events",
     "loop_events_detected",
+    "loop_true_events_exploring",
+    "loop_events_detected_exploring",
+    "loop_detections_true_strict",
+    "loop_true_events_by_mode",
     "distractors",
     "lookalike",
     "data_hash",
