@@ -214,8 +214,19 @@ def test_canonical_view_covers_every_field_once():
             for g in dataclasses.fields(value):
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
                 assert not new or g.name == "loop_response", (f.name, g.name)
-        else:
-            assert (None, f.name) in covered
+        else:  # the oracle axes of issue 18 enter the view only when set (next test)
+            assert (None, f.name) in covered or f.name in ORACLE_FIELDS
+
+
+ORACLE_FIELDS = ("recognition", "loops", "recognition_iou")
+
+
+def test_the_oracle_axes_enter_the_view_only_when_set():
+    base = AgentConfig.ablation("full")
+    assert not set(ORACLE_FIELDS) & set(base.canonical_view())
+    view = AgentConfig.ablation("full+rec_oracle+loops_oracle").canonical_view()
+    assert (view["recognition"], view["loops"]) == ("oracle", "oracle")
+    assert AgentConfig(recognition_iou=0.7).canonical_view()["recognition_iou"] == 0.7
 
 
 def test_a_new_field_enters_the_view_only_when_it_differs():

@@ -71,4 +71,18 @@ def test_other_schema_and_missing_fields_are_refused_with_the_source():
     del doc["timings"]
     with pytest.raises(ValueError, match="log.json: not an episode record"):
         EpisodeRecord.from_dict(doc, source="log.json")
-    assert RECORD_SCHEMA == 2
+    assert RECORD_SCHEMA == 3
+
+
+def test_a_schema_2_record_reads_with_its_steps_mode_unknown():
+    from t2nav.core.record import LEGACY_MODE, MODES, StepRecord
+
+    doc = _record().to_dict()
+    assert doc["schema"] == 3 and all(s["mode"] in MODES for s in doc["agent"]["steps"])
+    old = {**doc, "schema": 2}
+    for s in old["agent"]["steps"]:
+        del s["mode"]
+    back = EpisodeRecord.from_dict(old)
+    assert back.schema == 2 and {s.mode for s in back.agent.steps} == {LEGACY_MODE}
+    with pytest.raises(ValueError, match="mode"):
+        StepRecord(0, (0.0, 0.0, 0.0), 1, "none", 0.0, None, None, {}, 0, {}, mode="lost")

@@ -69,7 +69,7 @@ def test_verify_table_and_choice():
 def test_tslc_sweep_finds_laps_and_reports_the_paper_setting():
     poses = laps_trajectory(3.0, radius=2.0, noise_m=0.02, seed=1)
     runs = [run("term", [], steps=len(poses), poses=poses)]
-    rows = C.tslc_rows(runs, 0.5, 10)
+    rows = C.tslc_rows(runs, 0.5, 10, truth="lenient")
     assert len(rows) == len(C.THETA_GRID) * len(C.MIN_FEATURES_GRID) * len(C.EXCLUDE_GRID)
     paper = next(r for r in rows if C.setting(r) == C.PAPER_TSLC)
     assert paper["tp"] + paper["fn"] > 0  # the laps are true revisits
@@ -99,8 +99,12 @@ def test_replay_data_round_trips_exactly_through_json():
         run("term", [(30, 0.8, False, float("inf")), (90, 0.2, True, 0.3)], 4.0, 120, poses),
     ]
     lines = []
+    modes = ["exploring"] * 80 + ["approaching"] * 41
     for r in runs:
-        payload = encode_run(r["d0"], r["checks"], r["path"], r["revisits"], r["table"], r["steps"])
+        xz = rng.normal(0, 1, (121, 2))
+        r.update(xz=np.round(xz, 4), exploring=np.array(modes) == "exploring")
+        args = (r["d0"], r["checks"], r["path"], r["revisits"], r["table"], r["steps"])
+        payload = encode_run(*args, xz=xz, modes=modes)
         line = {"config": r["config"], "scene_id": "s", "episode_id": "0", "object_category": "c"}
         lines.append(json.loads(json.dumps({**line, "calibration": payload}, allow_nan=False)))
     back = [replay_data(ln) for ln in lines]
@@ -108,12 +112,14 @@ def test_replay_data_round_trips_exactly_through_json():
         assert b["checks"] == [tuple(c) for c in a["checks"]] and b["d0"] == a["d0"]
         assert np.array_equal(a["path"], b["path"]) and np.array_equal(a["revisits"], b["revisits"])
         assert len(a["table"]) == len(b["table"]) > 0
+        assert np.array_equal(a["xz"], b["xz"]) and np.array_equal(a["exploring"], b["exploring"])
         for x, y in zip(a["table"], b["table"]):
             assert (x.step, x.size) == (y.step, y.size)
             for f in ("cand", "cand_size", "distance"):
                 assert np.array_equal(getattr(x, f), getattr(y, f))
     assert C.verify_rows(back) == C.verify_rows(runs)
-    assert C.tslc_rows(back, 0.7, 10) == C.tslc_rows(runs, 0.7, 10)
+    for truth in C.TRUTHS:
+        assert C.tslc_rows(back, 0.7, 10, truth) == C.tslc_rows(runs, 0.7, 10, truth)
 
 
 def test_calibrate_runs_through_the_runner_and_resumes(tmp_path, capsys):

@@ -100,6 +100,9 @@ def _line(cfg, eid, scene, path, succ=True):
         loop_detections_true=0, loop_true_events=0, loop_events_detected=0, distractors=0,
         lookalike=False, data_hash="", git_commit=None, tree_clean=None, wall_time_s=0.1,
         versions={},
+        recognition="detector", loops="off", loop_true_events_exploring=0,
+        loop_events_detected_exploring=0, loop_detections_true_strict=0,
+        loop_true_events_by_mode={},
     )  # fmt: skip
 
 

@@ -97,3 +97,123 @@ def test_evaluation_and_calibration_score_detections_alike():
         assert truth.detections - truth.detections_true == counts["fp"]
         n_true += counts["tp"]
     assert n_true > 0  # the walks do revisit
+
+
+# --- issue 18: revisits by mode, strict matches -------------------------------------------
+
+
+def test_revisits_take_the_agents_mode_and_split_where_it_changes():
+    from t2nav.evaluation.metrics.loops import loop_truth
+
+    pos = _walk((3, 0), (0, 3), (-3, 0), (0, -3))  # one event at the closing, steps a..48
+    ((a, b),) = loop_events(revisit_steps(pos))
+    explore = ["exploring"] * len(pos)
+    t = loop_truth(pos, [], modes=explore)
+    assert t.events_by_mode == {"exploring": 1, "approaching": 0, "verifying": 0, "final_guess": 0}
+    assert t.events_exploring == 1
+    back = ["exploring"] * a + ["final_guess"] * (len(pos) - a)  # going back to a candidate
+    t = loop_truth(pos, [], modes=back)
+    assert (t.events_exploring, t.events_by_mode["final_guess"]) == (0, 1)
+    split = ["exploring"] * (a + 2) + ["approaching"] * (len(pos) - a - 2)
+    t = loop_truth(pos, [], modes=split)
+    assert len(t.events) == 1 and sum(t.events_by_mode.values()) == 2
+    with pytest.raises(ValueError, match="modes"):
+        loop_truth(pos, [], modes=explore[:-1])
+
+
+def test_a_detection_is_strictly_true_only_at_the_place_it_matched():
+    from t2nav.evaluation.metrics.loops import loop_truth
+
+    pos = _walk((3, 0), (0, 3), (-3, 0), (0, -3))  # the closing steps are near step 0
+    modes = ["exploring"] * len(pos)
+    right = loop_truth(pos, [47], matched_steps=[0], modes=modes)
+    wrong = loop_truth(pos, [47], matched_steps=[24], modes=modes)  # (3, 3): 4.2 m away
+    assert right.detections_true == wrong.detections_true == 1  # lenient: both true
+    assert (right.detections_true_strict, right.events_detected_exploring) == (1, 1)
+    assert (wrong.detections_true_strict, wrong.events_detected_exploring) == (0, 0)
+    assert revisit_steps(pos).tolist() == [44, 45, 46, 47, 48]
+    purposeful = ["exploring"] * 40 + ["verifying"] * (len(pos) - 40)  # returns to a candidate
+    t = loop_truth(pos, [47], matched_steps=[0], modes=purposeful)
+    assert (t.events_exploring, t.detections_true_strict, t.detections_true) == (0, 0, 1)
+    late = ["exploring"] * 45 + ["verifying"] * (len(pos) - 45)  # step 44 still exploring
+    t = loop_truth(pos, [47], matched_steps=[0], modes=late)
+    assert (t.events_exploring, t.detections_true_strict, t.events_detected_exploring) == (1, 1, 1)
+    assert loop_truth(pos, [47]).detections_true_strict is None  # no modes: not computed
+
+
+def test_strict_labels_and_counts_by_hand():
+    xz = np.array([[0.0, 0.0], [5.0, 0.0], [0.2, 0.0], [5.1, 0.0]])
+    rv = np.array([False, False, True, True])
+    steps, matched = np.array([2, 3, 3]), np.array([0, 0, 1])
+    lab = revisits.strict_labels(rv, xz, steps, matched, window=1)
+    assert lab.tolist() == [True, False, True]  # step 3 is at 5.1 m: near step 1, not 0
+    assert revisits.strict_labels(rv, xz, [3], [-1], window=1).tolist() == [False]
+    c = revisits.strict_pr_counts([True, True, False], lab, [True, True, True])
+    assert c == {"tp": 1, "fp": 1, "fn": 2, "n": 3}
+    with pytest.raises(ValueError, match="positions"):
+        revisits.strict_labels(rv, xz[:3], steps, matched)
+
+
+def test_record_loop_truth_reads_modes_and_matched_steps_from_the_record():
+    from t2nav.core.record import AgentLog, EpisodeRecord, LoopEvent, RunTimings, StepRecord
+    from t2nav.evaluation.metrics.loops import position_modes, record_loop_truth
+
+    pos = _walk((3, 0), (0, 3), (-3, 0), (0, -3))
+    n = len(pos) - 1
+    steps = [
+        StepRecord(t, (0.0, 0.0, 0.0), 1, "none", 0.0, None, None, {}, 0, {}, mode="exploring")
+        for t in range(n)
+    ]
+    log = AgentLog({}, 0, {}, steps=steps, loop_detections=[LoopEvent(47, 0, (0.0, 0.0), 1, 0)])
+    rec = EpisodeRecord("e", [1] * n, pos, log, RunTimings(0, 0, 0, n, None))
+    assert position_modes(rec) == ["exploring"] * (n + 1)
+    t = record_loop_truth(rec)
+    assert (t.detections_true_strict, t.events_exploring, t.events_detected_exploring) == (1, 1, 1)
+
+
+def _sweep_run(pos, matched_k, exploring=True):
+    """A replayed calibration run: signatures at steps 0, 10, 20, 30 and 48; the last one
+    matches signature ``matched_k`` (distance 0, every other 5)."""
+    from t2nav.topology.sweep import SignatureRow
+
+    n = len(pos)
+    rows = [
+        SignatureRow(s, 3, np.arange(k), np.full(k, 3), np.full(k, 5.0))
+        for k, s in enumerate(range(0, 31, 10))
+    ]
+    d = np.full(4, 5.0)
+    d[matched_k] = 0.0
+    rows.append(SignatureRow(48, 3, np.arange(4), np.full(4, 3), d))
+    return {
+        "checks": [],
+        "steps": n - 1,
+        "table": rows,
+        "revisits": revisits.true_revisits(pos[:, [0, 2]]),
+        "key": "k",
+        "xz": pos[:, [0, 2]],
+        "exploring": np.full(n, exploring),
+    }
+
+
+def _setting(rows, theta=0.1):
+    return next(
+        r
+        for r in rows
+        if (r["theta_w"], r["min_features"]) == (theta, 1) and r["exclude_recent_signatures"] == 0
+    )
+
+
+def test_calibration_sweeps_score_tslc_strictly_or_leniently():
+    from t2nav.evaluation.calibration.sweeps import tslc_rows
+
+    pos = _walk((3, 0), (0, 3), (-3, 0), (0, -3))  # revisits 44..48, near step 0
+    assert _setting(tslc_rows([_sweep_run(pos, 0)], 0.5, 10, "strict"))["tp"] == 1
+    far = _setting(tslc_rows([_sweep_run(pos, 2)], 0.5, 10, "strict"))  # step 20 at (3, 2)
+    assert (far["tp"], far["fp"], far["fn"]) == (0, 1, 1)
+    assert _setting(tslc_rows([_sweep_run(pos, 2)], 0.5, 10, "lenient"))["tp"] == 1
+    idle = _setting(tslc_rows([_sweep_run(pos, 0, exploring=False)], 0.5, 10, "strict"))
+    assert (idle["tp"], idle["fp"], idle["fn"]) == (0, 1, 0)  # no exploring revisit at all
+    with pytest.raises(ValueError, match="strict loop truth"):
+        tslc_rows([{**_sweep_run(pos, 0), "xz": None}], 0.5, 10, "strict")
+    with pytest.raises(ValueError, match="truth"):
+        tslc_rows([_sweep_run(pos, 0)], 0.5, 10, "loose")

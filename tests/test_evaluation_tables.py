@@ -79,6 +79,12 @@ def _lines(cfg, succ, spl, perception="oracle", **extra):
             loop_detections_true=0,
             loop_true_events=0,
             loop_events_detected=0,
+            loop_true_events_exploring=0,
+            loop_events_detected_exploring=0,
+            loop_detections_true_strict=0,
+            loop_true_events_by_mode={},
+            recognition="detector",
+            loops="off",
             distractors=1,
             lookalike=False,
             data_hash="",
@@ -133,18 +139,28 @@ def test_stops_and_loop_precision_recall():
     lines = _lines("tslc", [1, 0, 0], [0.5, 0, 0])
     lines[0].update(loop_detections=4, loop_detections_true=3, loop_true_events=2,
                     loop_events_detected=1)  # fmt: skip
+    lines[0].update(
+        loop_detections_true_strict=1,
+        loop_true_events_exploring=1,
+        loop_events_detected_exploring=1,
+    )
     lines[1].update(stop_kind="final_guess", loop_true_events=2)
     lines[2].update(stop_kind="none", stop_called=False)
     t = stops_and_loops({"tslc": lines, "baseline": _lines("baseline", [0], [0.0])})
     rows = {r[1]: r for r in t.rows}
     assert rows["tslc"][:6] == ["oracle", "tslc", "3", "1", "1", "1"]
-    assert rows["tslc"][8:] == ["4", "0.75 (3/4)", "2", "0.25 (1/4)"]
-    assert rows["baseline"][8:] == ["0", "– (no TSLC)", "0", "– (no TSLC)"]  # no detector
+    assert rows["tslc"][8:] == ["4", "0.25 (1/4)", "1.00 (1/1)", "0.75 (3/4)", "2", "0.25 (1/4)"]
+    no = "– (no TSLC)"
+    assert rows["baseline"][8:] == ["0", no, no, no, "0", no]  # no detector
+    assert loop_scores(lines)["precision_strict"] == pytest.approx(0.25)
+    old = [{k: v for k, v in ln.items() if k != "loop_detections_true_strict"} for ln in lines]
+    assert loop_scores(old)["precision_strict"] is None  # lines before issue 18: not guessed
     assert loop_scores(lines)["precision"] == pytest.approx(0.75)
     assert stop_counts(lines) == {"verified": 1, "final_guess": 1, "none": 1}
     lines[0].update(loop_detections=0, loop_detections_true=0, loop_events_detected=0)
+    lines[0].update(loop_detections_true_strict=0, loop_events_detected_exploring=0)
     t = stops_and_loops({"tslc": lines})
-    assert t.rows[0][8:] == ["0", "–", "2", "0.00 (0/4)"]
+    assert t.rows[0][8:] == ["0", "–", "0.00 (0/1)", "–", "2", "0.00 (0/4)"]
 
 
 def test_table_one_marks_cited_rows(tmp_path):

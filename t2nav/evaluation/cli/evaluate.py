@@ -22,7 +22,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from t2nav.agent.config import ABLATIONS
+from t2nav.agent.config import parse_config_name
 from t2nav.core.overrides import parse_assignments
 from t2nav.core.paths import RESULTS_DIR
 from t2nav.evaluation.runs import datasets
@@ -117,11 +117,24 @@ def episodes_of(args, dataset):
     return eps
 
 
+def _config_arg(text: str) -> str:
+    try:
+        parse_config_name(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from exc
+    return text
+
+
 def main(argv: list[str]) -> int:
     """Entry point of ``t2nav evaluate``; returns the exit code. Introduced in notebook 06."""
     p = argparse.ArgumentParser(prog="t2nav evaluate", description=__doc__.splitlines()[0])
     p.add_argument("--split", required=True, help="split name, e.g. ci or val")
-    p.add_argument("--config", required=True, choices=ABLATIONS)
+    p.add_argument(
+        "--config",
+        required=True,
+        type=_config_arg,
+        help="baseline, term, tslc or full, optionally +rec_oracle / +loops_oracle",
+    )
     p.add_argument(
         "--out",
         default=None,

@@ -5,6 +5,7 @@ Examples::
     t2nav reproduce                    # embedded val, learned perception, 4 configurations
     t2nav reproduce --perception both  # learned, then oracle (the upper bound)
     t2nav reproduce --fast             # the ci split (CI, a few minutes)
+    t2nav reproduce --headroom         # + the component oracles (learned; 6 more runs)
     t2nav reproduce --workers 2 --out results/
     t2nav reproduce --dataset hm3d --episodes-root data/datasets/instance_imagenav/hm3d/v3 \\
         --scenes-dir data/scene_datasets [--world mesh] [--profile habitat]
@@ -21,6 +22,11 @@ Writes ``<out>/<dataset>_<split>/``: ``<perception>/<config>.jsonl`` (one line p
 ``tables/`` (Table I, II, stops and loops, module effects: Markdown, LaTeX, JSON; both
 perceptions side by side when both were run). Every step resumes: rerunning after an
 interruption continues where it stopped.
+
+``--headroom`` runs, under learned perception only, the baseline and full T²-Nav plain and
+with each component oracle alone and both together
+(:data:`t2nav.evaluation.reporting.headroom.HEADROOM_CONFIGS`; the plain two resume from
+``reproduce``'s files) and adds the ``headroom`` table; no figures.
 
 ``--perception`` is ``learned`` (default), ``oracle`` or ``both``. Writing into ``data/``
 (shipping results) is refused from a dirty git tree, outside git, and onto lines of another
@@ -47,6 +53,7 @@ from t2nav.evaluation.cli.evaluate import (
 )
 from t2nav.evaluation.reporting.animation import episode_gif
 from t2nav.evaluation.reporting.figures import comparison_figures, pick_episodes
+from t2nav.evaluation.reporting.headroom import HEADROOM_CONFIGS, HEADROOM_PERCEPTION
 from t2nav.evaluation.reporting.paper_tables import write_tables
 from t2nav.evaluation.runs import datasets
 from t2nav.evaluation.runs.datasets import episode_key
@@ -188,8 +195,18 @@ def main(argv: list[str]) -> int:
         default="learned",
         help="learned (default), oracle, or both (learned, then oracle)",
     )
+    p.add_argument(
+        "--headroom",
+        action="store_true",
+        help="learned only: baseline and full, plain and with the component oracles",
+    )
     add_run_arguments(p)
     args = p.parse_args(argv)
+    if args.headroom:
+        if args.perception != HEADROOM_PERCEPTION:
+            print("t2nav reproduce: --headroom runs learned perception only", file=sys.stderr)
+            return 2
+        args.configs, args.no_figures = list(HEADROOM_CONFIGS), True
     split = _split(args)
     t_start = time.perf_counter()
     try:

@@ -35,6 +35,12 @@ from t2nav.evaluation.reporting.cited import (
     TABLE2_LABEL_NOTE,
     TABLE2_PAPER,
 )
+from t2nav.evaluation.reporting.headroom import (
+    HEADROOM_PERCEPTION,
+    has_oracle_runs,
+    headroom_table,
+    load_headroom,
+)
 from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.stats import paired_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
@@ -199,7 +205,9 @@ def write_tables(
     seed: int = 0,
     perceptions: Sequence[str] | None = None,
 ) -> list[Path]:
-    """Write Table I, Table II, ``stops_loops`` and ``module_effects`` to ``out_dir``.
+    """Write Table I, Table II, ``stops_loops``, ``module_effects`` and, when the learned
+    runs include component oracles (``t2nav reproduce --headroom``), ``headroom``
+    (:mod:`t2nav.evaluation.reporting.headroom`) to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
     for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
@@ -230,6 +238,10 @@ def write_tables(
     ]
     if any(len(r) > 1 for r in runs.values()):
         tables.append(("module_effects", module_effects(runs, n_resamples, seed)))
+    headroom = load_headroom(results_dir)
+    wanted = perceptions is None or HEADROOM_PERCEPTION in perceptions
+    if wanted and has_oracle_runs(headroom):
+        tables.append(("headroom", headroom_table(headroom, n_resamples, seed)))
     for name, table in tables:
         for ext, text in (
             ("md", table.to_markdown()),

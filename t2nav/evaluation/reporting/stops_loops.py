@@ -3,10 +3,13 @@
 - **Stop kinds** (``stop_kind`` of the result lines): ``verified`` (STOP after a passed
   verification), ``final_guess`` (STOP at the best candidate seen, no threshold), ``none``
   (the step budget ran out).
-- **Loop detection** against the ground-truth revisits of :mod:`t2nav.evaluation.metrics.loops`:
-  precision = true detections / detections, recall = detected true loop events / true loop
-  events, both summed over the episodes of a configuration (``–`` when the denominator is 0,
-  and ``– (no TSLC)`` for the configurations without TSLC, which detect nothing).
+- **Loop detection** against the ground-truth revisits of :mod:`t2nav.evaluation.metrics.loops`,
+  summed over the episodes of a configuration (``–`` when the denominator is 0 or the lines
+  predate the field, ``– (no TSLC)`` for the configurations without TSLC). Primary (issue 18):
+  precision = strictly true detections (an exploring revisit in the window within 1.0 m of
+  the matched place) / detections, recall = strictly detected exploring events / exploring
+  events. Lenient beside: precision = detections with any revisit in the window /
+  detections, recall = detected true loop events / true loop events.
 
 Introduced in notebook 06.
 """
@@ -38,7 +41,10 @@ def loop_scores(lines: Sequence[dict[str, Any]]) -> dict[str, float | int | None
     Returns
     -------
     dict with ``detections``, ``detections_true``, ``events``, ``events_detected``,
-    ``episodes_with_loops`` (ints), ``precision`` and ``recall`` (float in [0, 1] or None)
+    ``episodes_with_loops`` (ints), ``precision`` and ``recall`` (lenient, float in [0, 1] or
+    None), and the primary figures ``detections_true_strict``, ``events_exploring``,
+    ``events_detected_exploring``, ``episodes_with_exploring_loops``, ``precision_strict``
+    and ``recall_exploring`` (None when a line lacks the fields)
 
     Introduced in notebook 06.
     """
@@ -46,6 +52,9 @@ def loop_scores(lines: Sequence[dict[str, Any]]) -> dict[str, float | int | None
     true = sum(int(ln["loop_detections_true"]) for ln in lines)
     events = sum(int(ln["loop_true_events"]) for ln in lines)
     found = sum(int(ln["loop_events_detected"]) for ln in lines)
+    strict = _sum(lines, "loop_detections_true_strict")
+    ex = _sum(lines, "loop_true_events_exploring")
+    ex_found = _sum(lines, "loop_events_detected_exploring")
     return {
         "detections": det,
         "detections_true": true,
@@ -54,7 +63,21 @@ def loop_scores(lines: Sequence[dict[str, Any]]) -> dict[str, float | int | None
         "episodes_with_loops": sum(int(ln["loop_true_events"]) > 0 for ln in lines),
         "precision": true / det if det else None,
         "recall": found / events if events else None,
+        "detections_true_strict": strict,
+        "events_exploring": ex,
+        "events_detected_exploring": ex_found,
+        "episodes_with_exploring_loops": None
+        if ex is None
+        else sum(int(ln["loop_true_events_exploring"]) > 0 for ln in lines),
+        "precision_strict": strict / det if strict is not None and det else None,
+        "recall_exploring": ex_found / ex if ex_found is not None and ex else None,
     }
+
+
+def _sum(lines, field: str) -> int | None:
+    """Sum of ``field`` over ``lines``; None when some line lacks it (or holds None)."""
+    vals = [ln.get(field) for ln in lines]
+    return None if any(v is None for v in vals) else sum(int(v) for v in vals)
 
 
 def _mean_pct(lines, field: str) -> str:
@@ -63,6 +86,21 @@ def _mean_pct(lines, field: str) -> str:
 
 def _ratio(num: int, den: int) -> str:
     return "–" if den == 0 else f"{num / den:.2f} ({num}/{den})"
+
+
+def _primary(lp: dict, tslc: bool) -> list[str]:
+    """The strict, exploring-mode precision and recall cells."""
+    if not tslc:
+        return ["– (no TSLC)", "– (no TSLC)"]
+    strict, ex, found = (
+        lp["detections_true_strict"],
+        lp["events_exploring"],
+        lp["events_detected_exploring"],
+    )
+    return [
+        "–" if strict is None else _ratio(strict, lp["detections"]),
+        "–" if ex is None or found is None else _ratio(found, ex),
+    ]
 
 
 def stops_and_loops(runs: dict) -> Table:
@@ -84,9 +122,11 @@ def stops_and_loops(runs: dict) -> Table:
         "SR@0.1m",
         "SPL@0.1m",
         "Loop detections",
-        "Precision",
+        "Precision (strict, exploring)",
+        "Recall (exploring)",
+        "Precision (lenient)",
         "Episodes with loops",
-        "Recall",
+        "Recall (lenient)",
     ]
     rows = []
     for perception, p_runs in by_perception(runs).items():
@@ -108,6 +148,7 @@ def stops_and_loops(runs: dict) -> Table:
                     _mean_pct(lines, "success_0p1m"),
                     _mean_pct(lines, "spl_0p1m"),
                     str(lp["detections"]),
+                    *_primary(lp, tslc),
                     _ratio(lp["detections_true"], lp["detections"]) if tslc else "– (no TSLC)",
                     str(lp["episodes_with_loops"]),
                     _ratio(lp["events_detected"], lp["events"]) if tslc else "– (no TSLC)",
@@ -123,13 +164,21 @@ def stops_and_loops(runs: dict) -> Table:
         " detection at step t is true when a revisit step lies in (t - 10, t], the signature"
         " interval, as in calibration. Precision = true / all detections;"
         " recall = detected loop events / true loop events (consecutive revisit steps form one"
-        " event), summed over episodes; episodes with loops counts those with a true event.",
+        " event), summed over episodes; episodes with loops counts those with a true event."
+        " These are the lenient figures.",
+        "Primary loop figures: only revisits made while exploring count (each revisit is"
+        " labelled with the agent's mode at that step: exploring, approaching, verifying,"
+        " final guess; returns to a candidate are purposeful, not loops to detect), and a"
+        " detection is true only when the place it matched (its matched signature's step)"
+        " lies within 1.0 m (the revisit radius) of such a revisit in its window. Precision"
+        " (strict, exploring) = those / all detections; recall (exploring) = exploring loop"
+        " events (consecutive exploring revisit steps) with a strictly matched step / all.",
     ]
     return Table(
         cols,
         rows,
         "Stops and loop detections per configuration",
         notes,
-        align="llrrrrrrrrrr",
+        align="llrrrrrrrrrrrr",
         wide=True,
     )
