@@ -214,8 +214,10 @@ def test_canonical_view_covers_every_field_once():
             for g in dataclasses.fields(value):
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
                 assert not new or g.name == "loop_response", (f.name, g.name)
-        else:
-            assert (None, f.name) in covered or f.name in ADDED_SWITCHES, f.name
+        else:  # switches and oracle axes added later enter the view only when set
+            assert (
+                (None, f.name) in covered or f.name in ADDED_SWITCHES or f.name in ORACLE_FIELDS
+            ), f.name
 
 
 #: Top-level AgentConfig fields added after the shipped runs, with a non-default value: they
@@ -228,6 +230,17 @@ def test_an_added_switch_enters_the_view_only_when_set(name):
     assert name not in AgentConfig().canonical_view()
     view = AgentConfig().with_values({name: ADDED_SWITCHES[name]}).canonical_view()
     assert view[name] == ADDED_SWITCHES[name]
+
+
+ORACLE_FIELDS = ("recognition", "loops", "recognition_iou")
+
+
+def test_the_oracle_axes_enter_the_view_only_when_set():
+    base = AgentConfig.ablation("full")
+    assert not set(ORACLE_FIELDS) & set(base.canonical_view())
+    view = AgentConfig.ablation("full+rec_oracle+loops_oracle").canonical_view()
+    assert (view["recognition"], view["loops"]) == ("oracle", "oracle")
+    assert AgentConfig(recognition_iou=0.7).canonical_view()["recognition_iou"] == 0.7
 
 
 def test_a_new_field_enters_the_view_only_when_it_differs():

@@ -53,6 +53,7 @@ def print_tables(doc: dict) -> None:
         where = f"approach_score {r['approach_score']}, final_guess_frac {r['final_guess_frac']}"
         print(f"{name}: {where}, verify_score {r['verify_score']}: {srs}")
     print()
+    print(f"TSLC against the {doc.get('tslc_truth', 'lenient')} truth")
     print("TSLC (theta_w, min_features, exclude_recent): P R F1 detections episodes_fired")
     best = doc["tslc_chosen"]
     for r in doc["tslc"]:
@@ -61,3 +62,7 @@ def print_tables(doc: dict) -> None:
         if r["min_features"] in (0, 1, 2) or mark:
             prf = f"{_fmt(r['precision'])} {_fmt(r['recall'])} {_fmt(r['f1'])}"
             print(f"{setting(r)!s:<16} {prf} {r['detections']:5d} {r['episodes_fired']:.2f}{mark}")
+    lc = doc.get("tslc_chosen_lenient")
+    if lc is not None:
+        f1 = _fmt(lc["f1"])
+        print(f"lenient truth (any revisit in the window) chooses {setting(lc)}: F1 {f1}")

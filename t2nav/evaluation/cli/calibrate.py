@@ -192,7 +192,8 @@ def main(argv: list[str] | None = None) -> int:
     chosen, sr_best = best_row(vrows, configs, "spl"), best_row(vrows, configs, "sr")
     key = tuple(sorted((SHORT[k], chosen[SHORT[k]]) for k in SHORT))
     interval = config_value(base_job.agent_config, "tslc.interval_steps")
-    trows = tslc_rows(runs_of[key], chosen["verify_score"], interval)
+    trows = tslc_rows(runs_of[key], chosen["verify_score"], interval, truth="strict")
+    lrows = tslc_rows(runs_of[key], chosen["verify_score"], interval, truth="lenient")
     doc = {
         "split": args.split,
         "perception": args.perception,
@@ -213,9 +214,12 @@ def main(argv: list[str] | None = None) -> int:
         "approach_score": chosen["approach_score"],
         "final_guess_frac": chosen["final_guess_frac"],
         "verify_score_sr": sr_best["verify_score"],
+        "tslc_truth": "strict (exploring-mode revisits, matched place within 1.0 m)",
         "tslc": trows,
         "tslc_chosen": choose_tslc(trows),
         "tslc_paper": next(r for r in trows if setting(r) == PAPER_TSLC),
+        "tslc_lenient": lrows,
+        "tslc_chosen_lenient": choose_tslc(lrows),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(doc, indent=1))

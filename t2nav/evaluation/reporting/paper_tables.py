@@ -15,9 +15,9 @@
   configuration are :mod:`t2nav.evaluation.reporting.stops_loops`; where each module helps is
   :mod:`t2nav.evaluation.reporting.module_effects`; why episodes fail, and which failures each
   module fixes, :mod:`t2nav.evaluation.reporting.failures`; what the split can resolve
-  (smallest detectable Δ at 80% power) is :mod:`t2nav.evaluation.reporting.power`; Table II's appendix (final guesses off) is
-  :mod:`t2nav.evaluation.reporting.appendix`; the stops' targets are
-  :mod:`t2nav.evaluation.reporting.targets`.
+  (smallest detectable Δ at 80% power) is :mod:`t2nav.evaluation.reporting.power`; Table
+  II's appendix (final guesses off) is :mod:`t2nav.evaluation.reporting.appendix`; the stops'
+  targets are :mod:`t2nav.evaluation.reporting.targets`.
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
@@ -44,6 +44,12 @@ from t2nav.evaluation.reporting.cited import (
     TABLE2_PAPER,
 )
 from t2nav.evaluation.reporting.failures import failures_table, transitions_table
+from t2nav.evaluation.reporting.headroom import (
+    HEADROOM_PERCEPTION,
+    has_oracle_runs,
+    headroom_table,
+    load_headroom,
+)
 from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.power import power_table
 from t2nav.evaluation.reporting.stats import clustered_difference, summarize
@@ -221,7 +227,9 @@ def write_tables(
 ) -> list[Path]:
     """Write Table I, Table II, ``stops_loops``, ``failures``, ``module_effects``,
     ``failure_transitions``, ``power``, ``table2_appendix`` (when a ``full-noguess`` run is
-    present) and ``targets`` to ``out_dir``.
+    present), ``targets`` and, when the learned runs include component oracles
+    (``t2nav reproduce --headroom``), ``headroom`` (:mod:`t2nav.evaluation.reporting.headroom`)
+    to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
     for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
@@ -259,6 +267,10 @@ def write_tables(
     if any("full-noguess" in r for r in runs.values()):
         tables.append(("table2_appendix", table_two_appendix(runs, n_resamples, seed)))
     tables.append(("targets", targets(runs)))
+    headroom = load_headroom(results_dir)
+    wanted = perceptions is None or HEADROOM_PERCEPTION in perceptions
+    if wanted and has_oracle_runs(headroom):
+        tables.append(("headroom", headroom_table(headroom, n_resamples, seed)))
     for name, table in tables:
         for ext, text in (
             ("md", table.to_markdown()),

@@ -27,6 +27,11 @@ here, each for a reason:
   ``goal_frames_seen`` (agent frames in which the goal covered the "seen" pixel share, counted
   from an id pass only the scorer reads, :mod:`t2nav.evaluation.runs.visibility`) and
   ``goal_reached`` (the agent came within 1.0 m of a goal view point at some step).
+- **Oracle axes and loop truth by mode** (issue 18): ``recognition`` (``detector`` |
+  ``oracle``) and ``loops`` (``tslc`` | ``oracle`` | ``off``) name the component-oracle axes
+  explicitly on every line; ``loop_true_events_exploring``, ``loop_events_detected_exploring``,
+  ``loop_detections_true_strict`` and ``loop_true_events_by_mode`` are the strict,
+  exploring-mode loop truth of :mod:`t2nav.evaluation.metrics.loops`.
 - **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
   (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
 
@@ -58,6 +63,8 @@ FIELDS = (
     "split",
     "config",
     "perception",
+    "recognition",
+    "loops",
     "config_hash",
     "seed",
     "success_1m",
@@ -79,6 +86,10 @@ FIELDS = (
     "loop_detections_true",
     "loop_true_events",
     "loop_events_detected",
+    "loop_true_events_exploring",
+    "loop_events_detected_exploring",
+    "loop_detections_true_strict",
+    "loop_true_events_by_mode",
     "distractors",
     "lookalike",
     "data_hash",
