@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from t2nav.core.contracts import Action, GoalImage, Observation
-from t2nav.core.record import AgentLog, EpisodeRecord, LoopEvent, RunTimings
+from t2nav.core.record import MODES, AgentLog, EpisodeRecord, LoopEvent, RunTimings
 from t2nav.mapping.occupancy import OccupancyMap
 
 
@@ -288,6 +288,8 @@ LINE_DEFAULTS = {
     "split": "val",
     "config": "baseline",
     "perception": "oracle",
+    "recognition": "detector",
+    "loops": "off",
     "config_hash": "h",
     "seed": 0,
     "success_1m": False,
@@ -309,6 +311,10 @@ LINE_DEFAULTS = {
     "loop_detections_true": 0,
     "loop_true_events": 0,
     "loop_events_detected": 0,
+    "loop_true_events_exploring": 0,
+    "loop_events_detected_exploring": 0,
+    "loop_detections_true_strict": 0,
+    "loop_true_events_by_mode": {m: 0 for m in MODES},
     "distractors": 1,
     "lookalike": False,
     "data_hash": "",

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from fakes import fake_line
 
 from t2nav.evaluation.cli import provenance as cli_provenance
 from t2nav.evaluation.cli.provenance import UnreadableRuns, check_run, current_runs
@@ -18,36 +19,14 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def _line(i: int, cfg: str = "full") -> dict:
-    return R.make_line(
+    return fake_line(
         episode_id=str(i),
         scene_id="h0",
-        object_category="chair",
         split="embedded/ci",
         config=cfg,
-        perception="oracle",
         config_hash="h_" + cfg,
-        seed=0,
         success_1m=True,
         spl_1m=0.5,
-        success_0p1m=False,
-        spl_0p1m=0.0,
-        distance_to_goal_m=0.5,
-        path_length_m=3.0,
-        d0_m=2.0,
-        steps=20,
-        stop_called=True,
-        stop_kind="verified",
-        loop_detections=0,
-        loop_detections_true=0,
-        loop_true_events=0,
-        loop_events_detected=0,
-        distractors=1,
-        lookalike=False,
-        data_hash="",
-        git_commit=None,
-        tree_clean=None,
-        wall_time_s=1.0,
-        versions={},
     )
 
 

@@ -50,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from t2nav.core.record import MODES, EpisodeRecord
+from t2nav.core.record import LEGACY_MODE, MODES, EpisodeRecord
 from t2nav.topology.config import TSLCConfig
 from t2nav.topology.revisits import (
     AWAY_M,
@@ -212,12 +212,16 @@ def loop_truth(
 
 def position_modes(record: EpisodeRecord) -> list[str]:
     """The agent's mode at each of the record's ``T + 1`` positions: step ``t``'s mode for
-    ``positions[t]``, the last step's for the final position (``"exploring"`` without steps).
+    ``positions[t]``, the last step's for the final position. An agent whose log has no step
+    entries (a scripted agent) gets :data:`~t2nav.core.record.LEGACY_MODE` everywhere: its
+    modes are unknown, not guessed.
 
     Introduced in notebook 06.
     """
     modes = [s.mode for s in record.agent.steps]
-    return modes + [modes[-1] if modes else "exploring"]
+    if not modes:
+        return [LEGACY_MODE] * len(record.positions)
+    return modes + [modes[-1]]
 
 
 def record_loop_truth(record: EpisodeRecord, window: int = TSLCConfig.interval_steps) -> LoopTruth:
