@@ -28,6 +28,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "t2nav.evaluation.cli.calibrate",
         "set verify_score and TSLC's settings on the train split",
     ),
+    "reid": ("t2nav.evaluation.cli.reid", "measure re-identification candidates on train pairs"),
     "course": ("t2nav.course.cli", "build the course as HTML; check the exercises' shape"),
 }
 

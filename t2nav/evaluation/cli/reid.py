@@ -1,0 +1,85 @@
+"""``t2nav reid``: the re-identification pair set and its measurement on a split.
+
+``t2nav reid measure --split train --out data/reid/train_pairs.json`` builds the pairs of
+the split's episodes as they are (:mod:`t2nav.evaluation.reid.pairs`), scores every
+candidate (:mod:`t2nav.evaluation.reid.measure`) and writes the per-pair rows and the report
+(JSON), with the report's Markdown table beside it (``.md``). Never run on ``val``: the
+choice of a score is made on train.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import asdict, replace
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="t2nav reid", description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    m = sub.add_parser("measure", help="build the pairs of a split and score every candidate")
+    m.add_argument("--split", default="train", help="episode split (train or ci; never val)")
+    m.add_argument("--out", type=Path, required=True, help="report JSON (a .md goes beside it)")
+    m.add_argument("--max-pairs", type=int, default=None, help="pairs per kind (default 240)")
+    m.add_argument("--detector", default="learned", help="perception of the baseline")
+    m.add_argument("--episodes-root", default=None, help="folder of split folders")
+    return p
+
+
+def _measure(args) -> int:
+    from t2nav.evaluation.reid.config import ReidPairsConfig
+    from t2nav.evaluation.reid.measure import score_pairs
+    from t2nav.evaluation.reid.pairs import build_pairs
+    from t2nav.evaluation.reid.report import markdown, summarise
+    from t2nav.evaluation.runs.gitinfo import run_provenance
+    from t2nav.perception.config import DetectorConfig, EncoderConfig
+    from t2nav.perception.detectors import make_detector
+    from t2nav.perception.encoders import make_encoder
+    from t2nav.worlds.episodes import load_split
+    from t2nav.worlds.minihouse import MiniHouseWorld
+
+    if args.split == "val":
+        print("t2nav reid: refusing split 'val' (choices are made on train)", file=sys.stderr)
+        return 2
+    cfg = ReidPairsConfig()
+    if args.max_pairs is not None:
+        cfg = replace(cfg, max_pairs_per_kind=int(args.max_pairs))
+    encoder = make_encoder(EncoderConfig())
+    detector = make_detector(DetectorConfig(args.detector))
+    dataset = load_split(args.episodes_root, args.split)
+    world = MiniHouseWorld(render_ids=True)
+    t0 = time.time()
+    log = lambda msg: print(f"[{time.time() - t0:7.1f} s] {msg}", flush=True)  # noqa: E731
+    pairs = build_pairs(dataset, world, cfg)
+    log(f"{len(pairs)} pairs built")
+    rows = score_pairs(dataset, world, pairs, detector, encoder, cfg, log)
+    world.close()
+    meta = {
+        "split": args.split,
+        "detector": args.detector,
+        "config": asdict(cfg),
+        "commit": run_provenance(exclude=[args.out.parent]).git_commit,
+        "command": "t2nav reid " + " ".join(sys.argv[2:] if len(sys.argv) > 2 else []),
+    }
+    report = summarise(rows, meta)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps({"report": report, "pairs": rows}, indent=1) + "\n")
+    args.out.with_suffix(".md").write_text(markdown(report))
+    print(markdown(report))
+    log(f"wrote {args.out}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``t2nav reid measure ...``. Introduced in notebook 04."""
+    args = _parser().parse_args(argv)
+    if args.command == "measure":
+        return _measure(args)
+    return 2

@@ -1,0 +1,65 @@
+"""Dense matching of EfficientNet-Lite0 feature maps with a geometric consistency check.
+
+The goal image's and the view's mid-level grids (:func:`~t2nav.perception.reid.maps.
+lite0_maps`) are matched cell to cell by **mutual nearest neighbours** in cosine similarity
+(cell a's best match in the view is b and b's best match in the goal is a), kept when the
+cosine is at least ``min_cos``. The matched cell centres must then agree on one motion: a
+RANSAC similarity transform (rotation, uniform scale, translation; OpenCV's
+``estimateAffinePartial2D``) with a threshold of ``ransac_cells`` view cells. The score is
+the inlier count: matches that a single camera change explains, not a pile of look-alike
+textures scattered over the frame.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from t2nav.perception.reid.maps import Lite0Maps, lite0_maps
+
+__all__ = ["dense_inliers", "dense_score", "mutual_matches"]
+
+
+def mutual_matches(a: np.ndarray, b: np.ndarray, min_cos: float = 0.5) -> np.ndarray:
+    """(k, 2) index pairs (row of ``a``, row of ``b``) that are mutual nearest neighbours.
+
+    ``a`` (n, C), ``b`` (m, C): L2-normalised rows. Introduced in notebook 04.
+    """
+    if len(a) == 0 or len(b) == 0:
+        return np.zeros((0, 2), dtype=int)
+    sim = a @ b.T
+    ab, ba = sim.argmax(1), sim.argmax(0)
+    i = np.flatnonzero(ba[ab] == np.arange(len(a)))
+    keep = sim[i, ab[i]] >= min_cos
+    return np.stack([i[keep], ab[i][keep]], axis=1)
+
+
+def dense_inliers(
+    goal: Lite0Maps, view: Lite0Maps, min_cos: float = 0.5, ransac_cells: float = 1.5
+) -> tuple[int, int]:
+    """(mutual matches, RANSAC similarity inliers) between two images' Lite0 grids.
+
+    Introduced in notebook 04.
+    """
+    import cv2
+
+    pairs = mutual_matches(goal.cells, view.cells, min_cos)
+    if len(pairs) < 3:
+        return len(pairs), 0
+    src = goal.centres[pairs[:, 0]].reshape(-1, 1, 2)
+    dst = view.centres[pairs[:, 1]].reshape(-1, 1, 2)
+    cell_px = float(view.centres[1, 0] - view.centres[0, 0]) if len(view.centres) > 1 else 16.0
+    cv2.setRNGSeed(0)
+    _, inl = cv2.estimateAffinePartial2D(
+        src, dst, method=cv2.RANSAC, ransacReprojThreshold=ransac_cells * cell_px
+    )
+    return len(pairs), 0 if inl is None else int(inl.sum())
+
+
+def dense_score(goal_rgb, view_rgb, min_cos: float = 0.5) -> float:
+    """RANSAC inlier count of the mutual Lite0 matches of two RGB images.
+
+    Introduced in notebook 04.
+    """
+    return float(dense_inliers(lite0_maps(goal_rgb), lite0_maps(view_rgb), min_cos)[1])
