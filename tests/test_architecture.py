@@ -59,6 +59,7 @@ LAZY_OK = {
     "mpl_toolkits",
     "adjustText",
     "sklearn",
+    "cv2",
     "gudhi",
     "ot",
     "yaml",

@@ -35,6 +35,7 @@ from t2nav.navigation.navigator import Navigator
 from t2nav.navigation.planner import Planner
 from t2nav.perception.detectors import make_detector
 from t2nav.perception.encoders import make_encoder
+from t2nav.perception.reid.scorer import ReidScorer
 from t2nav.topology.detector import LoopDetector
 from t2nav.worlds.config import WorldConfig
 
@@ -111,6 +112,8 @@ class T2NavAgent:
         self.loops = LoopDetector(cfg.tslc) if cfg.use_tslc else None
         with self.timer.part("goal_graph"):
             self.goal_graph = build_goal_graph(goal, self.detector, self.encoder)
+            self.reid = ReidScorer(cfg.matching.reid)
+            self.reid.set_goal(goal.rgb)
         self.navigator = Navigator(
             cfg.navigator_config(),
             cfg.matching,
@@ -158,6 +161,7 @@ class T2NavAgent:
                 focus = self.navigator.verification_view(pose, step)
                 if focus is not None:  # honest verification: re-encode the close, framed view
                     self.sg.reencode(focus, observation.rgb, self.encoder)
+                    self.sg.nodes[focus].reid = self.reid.score(observation.rgb)
         with part("matching"):
             m = match(
                 self.goal_graph,

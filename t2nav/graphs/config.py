@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from t2nav.perception.reid.scorer import REID_SCORES
+
 __all__ = ["MatchingConfig"]
 
 
@@ -33,13 +35,20 @@ class MatchingConfig:
     colour_hi: float = 0.95  # ci: ... and to colour score 1
     context_radius_m: float = 2.5  # design: goal-context objects are looked for this close
     full_score: float = 0.55  # ci: stage "full" from this score / belief on
+    # --- re-identification of the verification view (t2nav.perception.reid, issue 19)
+    reid: str = "off"  # train: the score adopted by `t2nav reid measure` ("off": none)
+    w_reid: float = 0.0  # train: its weight against the appearance + context score
+    reid_lo: float = 0.0  # train: raw re-identification score mapped to 0
+    reid_hi: float = 1.0  # train: ... and to 1
 
     def __post_init__(self) -> None:
-        for name in ("w_feature", "w_colour"):
+        if self.reid not in REID_SCORES:
+            raise ValueError(f"MatchingConfig.reid must be one of {REID_SCORES}, got {self.reid!r}")
+        for name in ("w_feature", "w_colour", "w_reid"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"MatchingConfig.{name} must lie in [0, 1], got {value!r}")
-        for lo, hi in (("cos_lo", "cos_hi"), ("colour_lo", "colour_hi")):
+        for lo, hi in (("cos_lo", "cos_hi"), ("colour_lo", "colour_hi"), ("reid_lo", "reid_hi")):
             if not getattr(self, lo) < getattr(self, hi):
                 raise ValueError(
                     f"MatchingConfig.{lo} must be < {hi}, got {getattr(self, lo)!r} and "

@@ -63,6 +63,7 @@ class ObjectNode:
     visible_centroid_u: float = 0.0  # column of the mask centroid in the current frame
     visible_bbox: tuple[int, int, int, int] | None = None  # (r0, c0, r1, c1) in this frame
     encoded_step: int = -1  # step of the view behind the cached feature
+    reid: float | None = None  # re-identification score of its last verification view
 
     def to_dict(self) -> dict:
         return {

@@ -11,6 +11,11 @@ A candidate's score is ``w_feature * feat + (1 - w_feature) * ctx``:
   times the fraction of its relations to the central object that hold in the scene (``near``
   in 3-D, ``on`` / ``under`` from heights, ``left_of`` / ``right_of`` seen from the agent);
   ``ctx = earned / (number of goal context nodes)``; 0.5 when the goal has no context.
+- with a re-identification score (``MatchingConfig.reid`` not ``"off"``; set on a node when
+  its verification view is judged, :mod:`t2nav.perception.reid`), the score becomes
+  ``(1 - w_reid) * score + w_reid * ramp(reid, reid_lo, reid_hi)``: the goal image's whole
+  view against the agent's, beside appearance and context (the last matching stage, where
+  UniGoal matches keypoints with LightGlue);
 - a candidate that contradicts a support relation of the goal (the goal's object stands on a
   table, a table is seen next to the candidate but the candidate is on the floor) has its
   score halved: support is viewpoint-invariant and measured directly by depth, and it is
@@ -160,5 +165,8 @@ def candidate_scores(
         radius_m = cfg.context_radius_m
         c, used, bad = context_agreement(goal_graph, sg, node, occ, view_pose, radius_m, True)
         score = cfg.w_feature * f + (1.0 - cfg.w_feature) * c
+        if cfg.reid != "off" and node.reid is not None:
+            r = ramp(float(node.reid), cfg.reid_lo, cfg.reid_hi)
+            score = (1.0 - cfg.w_reid) * score + cfg.w_reid * r
         out[node.node_id] = (score * (0.5 if bad else 1.0), f, c, used)
     return out

@@ -18,6 +18,17 @@ import time
 from dataclasses import asdict, replace
 from pathlib import Path
 
+from t2nav.evaluation.reid.config import ReidPairsConfig
+from t2nav.evaluation.reid.measure import score_pairs
+from t2nav.evaluation.reid.pairs import build_pairs
+from t2nav.evaluation.reid.report import markdown, summarise
+from t2nav.evaluation.runs.gitinfo import run_provenance
+from t2nav.perception.config import DetectorConfig, EncoderConfig
+from t2nav.perception.detectors import make_detector
+from t2nav.perception.encoders import make_encoder
+from t2nav.worlds.episodes import load_split
+from t2nav.worlds.minihouse import MiniHouseWorld
+
 __all__ = ["main"]
 
 
@@ -34,17 +45,6 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _measure(args) -> int:
-    from t2nav.evaluation.reid.config import ReidPairsConfig
-    from t2nav.evaluation.reid.measure import score_pairs
-    from t2nav.evaluation.reid.pairs import build_pairs
-    from t2nav.evaluation.reid.report import markdown, summarise
-    from t2nav.evaluation.runs.gitinfo import run_provenance
-    from t2nav.perception.config import DetectorConfig, EncoderConfig
-    from t2nav.perception.detectors import make_detector
-    from t2nav.perception.encoders import make_encoder
-    from t2nav.worlds.episodes import load_split
-    from t2nav.worlds.minihouse import MiniHouseWorld
-
     if args.split == "val":
         print("t2nav reid: refusing split 'val' (choices are made on train)", file=sys.stderr)
         return 2

@@ -1,0 +1,64 @@
+"""The agent's re-identification scorer: the goal image's side computed once per episode,
+the view's side at each verification.
+
+``name`` picks the candidate (:data:`REID_SCORES`): ``"off"`` (no score), ``"place"`` (the
+whole-image Lite0 cosine, :mod:`~t2nav.perception.reid.place`), ``"dense"`` (Lite0 mutual
+nearest-neighbour inliers, :mod:`~t2nav.perception.reid.dense`) or ``"sift"`` / ``"orb"``
+(keypoint inliers, :mod:`~t2nav.perception.reid.local`). It reads RGB only: the goal image
+and the agent's frame, never depth or world ids.
+
+Introduced in notebook 04.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from t2nav.perception.reid.dense import dense_inliers
+from t2nav.perception.reid.local import local_score
+from t2nav.perception.reid.maps import lite0_maps
+from t2nav.perception.reid.place import place_cosine
+
+__all__ = ["REID_SCORES", "ReidScorer"]
+
+#: The re-identification scores the agent can run (``MatchingConfig.reid``).
+REID_SCORES = ("off", "place", "dense", "sift", "orb")
+
+
+class ReidScorer:
+    """``set_goal(goal_rgb)`` once, then ``score(view_rgb) -> float`` (None when ``"off"``).
+
+    Parameters
+    ----------
+    name : one of :data:`REID_SCORES`
+    threads : int, torch threads of the Lite0 pass
+
+    Introduced in notebook 04.
+    """
+
+    def __init__(self, name: str = "off", threads: int = 1) -> None:
+        if name not in REID_SCORES:
+            raise ValueError(f"re-identification score must be one of {REID_SCORES}, got {name!r}")
+        self.name = name
+        self.threads = int(threads)
+        self._goal = None
+
+    def set_goal(self, goal_rgb) -> None:
+        """Compute the goal image's side (its Lite0 maps; the image itself for keypoints)."""
+        if self.name in ("place", "dense"):
+            self._goal = lite0_maps(goal_rgb, threads=self.threads)
+        elif self.name != "off":
+            self._goal = np.asarray(goal_rgb)
+
+    def score(self, view_rgb) -> float | None:
+        """The score of the view (H, W, 3) uint8 against the goal; None when ``"off"``."""
+        if self.name == "off":
+            return None
+        if self._goal is None:
+            raise ValueError("ReidScorer.score: no goal image (call set_goal first)")
+        if self.name in ("sift", "orb"):
+            return local_score(self._goal, view_rgb, self.name)
+        view = lite0_maps(view_rgb, threads=self.threads)
+        if self.name == "place":
+            return place_cosine(self._goal, view)
+        return float(dense_inliers(self._goal, view)[1])
