@@ -19,7 +19,8 @@ episodes of
 - each backend's CPU steps/s over torch's, and learned over oracle.
 
 Usage: ``.venv/bin/python bench/agent_bench.py [--quick] [--episodes N] [--max-steps N]
-[--perception oracle,learned] [--backends torch,onnxruntime] [--threads 1]``.
+[--perception oracle,learned] [--backends torch,onnxruntime] [--threads 1]
+[--set matching.reid=off]``.
 The machine has 2 cores shared with other jobs: say so when quoting the numbers, and quote
 CPU-time ratios.
 """
@@ -116,14 +117,15 @@ def build(kind, backend, args):
 def run(args, wc, episodes, worlds, kinds, backends):
     """Medians per ``config/perception/backend`` column."""
     from t2nav.agent import AgentConfig, T2NavAgent, run_episode
+    from t2nav.core.overrides import parse_assignments
 
+    overrides = parse_assignments(args.set)
     per = {}
     for kind in kinds:
         pairs = {b: build(kind, b, args) for b in backends}
         for name in args.configs.split(","):
-            cfg = AgentConfig.ablation(name).with_values(
-                {"detector.name": kind, "detector.threads": args.threads}
-            )
+            values = {"detector.name": kind, "detector.threads": args.threads}
+            cfg = AgentConfig.ablation(name).with_values({**overrides, **values})
             for ep in episodes:
                 for b in backends:  # back to back: both backends see the same load
                     detector, encoder, clock = pairs[b]
@@ -173,6 +175,9 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="threads of the detector")
     ap.add_argument("--weights", default=None, help="learned detector weights (default shipped)")
     ap.add_argument("--out", default=None, help="JSON with the raw numbers")
+    ap.add_argument(
+        "--set", action="append", default=[], help="agent override, e.g. matching.reid=off"
+    )
     args = ap.parse_args(argv)
     n_ep, max_steps = (2, 120) if args.quick else (args.episodes, args.max_steps)
     kinds = args.perception.split(",")

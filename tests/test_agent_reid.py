@@ -40,6 +40,13 @@ def test_matching_config_checks_reid_fields():
         MatchingConfig(reid_lo=1.0, reid_hi=0.5)
 
 
+def test_reid_fields_enter_the_config_hash_when_set():
+    base = AgentConfig().canonical_view()
+    assert not any(k.startswith("matching.reid") or k == "matching.w_reid" for k in base)
+    view = AgentConfig(matching=MatchingConfig(reid="place", w_reid=0.3)).canonical_view()
+    assert view["matching.reid"] == "place" and view["matching.w_reid"] == 0.3
+
+
 def test_scorer_off_and_before_goal():
     assert ReidScorer("off").score(np.zeros((4, 4, 3), np.uint8)) is None
     with pytest.raises(ValueError, match="set_goal"):

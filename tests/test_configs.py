@@ -213,7 +213,8 @@ def test_canonical_view_covers_every_field_once():
         if dataclasses.is_dataclass(value):
             for g in dataclasses.fields(value):
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
-                assert not new or g.name == "loop_response", (f.name, g.name)
+                later = ("loop_response", "reid", "w_reid", "reid_lo", "reid_hi")
+                assert not new or g.name in later, (f.name, g.name)
         else:
             assert (None, f.name) in covered
 

@@ -179,3 +179,30 @@ def test_baseline_scores_the_true_instance_with_the_oracle(ci_world):
         gg, [(im.rgb, im.depth, pair.yaw)], np.zeros_like(im.mask), WithIds(), enc, world.config
     )
     assert not missing.found and missing.score == 0.0
+
+
+def test_blend_by_hand_and_fit_finds_the_helpful_weight():
+    from t2nav.evaluation.reid.blend import blend_scores, fit_blend
+
+    s = blend_scores([0.5, 0.5], [0.2, 0.9], 0.4, 0.5, 1.0)
+    assert s == pytest.approx([0.6 * 0.5, 0.6 * 0.5 + 0.4 * 0.8])
+    rows = []
+    for i in range(20):  # the baseline cannot tell true from twin; place can
+        g = f"g{i}"
+        rows += [
+            _row("true", i % 2, g, 0.5, 0.8 + 0.005 * i),
+            _row("twin", i % 2, g, 0.5, 0.4),
+            _row("other", i % 2, g, 0.3, 0.5),
+        ]
+    fit = fit_blend(rows, "place")
+    assert fit["n_found"] == 60
+    for half in ("held_out_0", "held_out_1", "all"):
+        assert fit[half]["w_reid"] > 0 and fit[half]["auc"]["twin"] == 1.0
+    assert fit["held_out_0"]["baseline_auc"]["twin"] == 0.5
+
+
+def test_cli_refuses_val(capsys):
+    from t2nav.evaluation.cli.reid import main
+
+    assert main(["measure", "--split", "val", "--out", "unused.json"]) == 2
+    assert "val" in capsys.readouterr().err

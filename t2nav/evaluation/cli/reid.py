@@ -3,8 +3,9 @@
 ``t2nav reid measure --split train --out data/reid/train_pairs.json`` builds the pairs of
 the split's episodes as they are (:mod:`t2nav.evaluation.reid.pairs`), scores every
 candidate (:mod:`t2nav.evaluation.reid.measure`) and writes the per-pair rows and the report
-(JSON), with the report's Markdown table beside it (``.md``). Never run on ``val``: the
-choice of a score is made on train.
+(JSON), with the report's Markdown table beside it (``.md``); ``t2nav reid report <file>``
+summarises a written file again. Never run on ``val``: the choice of a score is made on
+train.
 
 Introduced in notebook 04.
 """
@@ -41,6 +42,8 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--max-pairs", type=int, default=None, help="pairs per kind (default 240)")
     m.add_argument("--detector", default="learned", help="perception of the baseline")
     m.add_argument("--episodes-root", default=None, help="folder of split folders")
+    r = sub.add_parser("report", help="summarise a measure file's pairs again (no rendering)")
+    r.add_argument("path", type=Path, help="a 't2nav reid measure' JSON, rewritten in place")
     return p
 
 
@@ -69,10 +72,7 @@ def _measure(args) -> int:
         "command": "t2nav reid " + " ".join(sys.argv[2:] if len(sys.argv) > 2 else []),
     }
     report = summarise(rows, meta)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps({"report": report, "pairs": rows}, indent=1) + "\n")
-    args.out.with_suffix(".md").write_text(markdown(report))
-    print(markdown(report))
+    _write(args.out, report, rows)
     log(f"wrote {args.out}")
     return 0
 
@@ -82,4 +82,14 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "measure":
         return _measure(args)
-    return 2
+    doc = json.loads(args.path.read_text())
+    report = summarise(doc["pairs"], doc["report"].get("meta"))
+    _write(args.path, report, doc["pairs"])
+    return 0
+
+
+def _write(path: Path, report: dict, rows: list[dict]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"report": report, "pairs": rows}, indent=1) + "\n")
+    path.with_suffix(".md").write_text(markdown(report))
+    print(markdown(report))

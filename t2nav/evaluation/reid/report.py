@@ -17,12 +17,16 @@ import statistics
 
 import numpy as np
 
+from t2nav.evaluation.reid.blend import fit_blend
 from t2nav.evaluation.reid.combine import fit_logistic
 from t2nav.evaluation.reid.measure import CANDIDATES
 from t2nav.evaluation.reid.roc import auc, paired_wins, roc_curve
 
-__all__ = ["COMBINED_FEATURES", "markdown", "summarise"]
+__all__ = ["AGENT_CANDIDATES", "COMBINED_FEATURES", "markdown", "summarise"]
 
+#: Candidates the agent can run (:mod:`t2nav.perception.reid.scorer`), each blended with
+#: the baseline as the agent would (:mod:`~t2nav.evaluation.reid.blend`).
+AGENT_CANDIDATES = ("place", "dense", "sift", "orb")
 #: Features of the two combined scores.
 COMBINED_FEATURES = {
     "combined": ("baseline", "place", "dense", "sift_hires", "orb_hires"),
@@ -106,6 +110,7 @@ def summarise(rows: list[dict], meta: dict | None = None) -> dict:
         "baseline_found": round(float(np.mean([r["found"] for r in rows])), 4) if rows else 0,
         "roc": roc,
         "combined": combined,
+        "blend": {n: fit_blend(rows, n) for n in AGENT_CANDIDATES} if rows else {},
         "ms_per_call_median": cost,
         "goal_side_ms_median": goal_cost,
     }
@@ -136,5 +141,22 @@ def markdown(report: dict) -> str:
             lines.append(
                 f"| {name} ({half}) | {h['twin']['auc']:.3f} | {h['twin']['paired']:.3f} | "
                 f"{h['other']['auc']:.3f} | {h['other']['paired']:.3f} | - |"
+            )
+    lines += [
+        "",
+        "Blended with the baseline as the agent would (fitted on one half, AUC on the other; "
+        "pairs the baseline found):",
+        "",
+        "| candidate | half | w_reid | ramp | AUC twin | baseline | AUC other | baseline |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, b in report.get("blend", {}).items():
+        for half in ("held_out_0", "held_out_1", "all"):
+            h = b[half]
+            base = h.get("baseline_auc", {"twin": float("nan"), "other": float("nan")})
+            lines.append(
+                f"| {name} | {half} | {h['w_reid']:.2f} | {h['reid_lo']:.3g}-{h['reid_hi']:.3g} | "
+                f"{h['auc']['twin']:.3f} | {base['twin']:.3f} | {h['auc']['other']:.3f} | "
+                f"{base['other']:.3f} |"
             )
     return "\n".join(lines) + "\n"
