@@ -12,14 +12,21 @@ from t2nav.agent import ABLATIONS, Agent, AgentConfig, T2NavAgent, run_episode
 from t2nav.agent.log import STEP_PARTS
 from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.metrics import episode as M
+from t2nav.graphs.config import MatchingConfig
 from t2nav.perception.config import EncoderConfig
 from t2nav.worlds.toy import two_room_world
+
+#: Toy agents run without torch: the histogram encoder and no Lite0 re-identification.
+TORCH_FREE = MatchingConfig(reid="off")
 
 
 def agent(name="full", **kw):
     world, eps = two_room_world(**kw)
     return (
-        T2NavAgent(AgentConfig.ablation(name, encoder=EncoderConfig("histogram")), world.config),
+        T2NavAgent(
+            AgentConfig.ablation(name, encoder=EncoderConfig("histogram"), matching=TORCH_FREE),
+            world.config,
+        ),
         world,
         eps,
     )
@@ -186,7 +193,10 @@ def test_perception_interval_skips_only_exploration_steps(interval):
 
     world, eps = two_room_world()
     cfg = AgentConfig.ablation(
-        "full", encoder=EncoderConfig("histogram"), perception_interval_steps=interval
+        "full",
+        encoder=EncoderConfig("histogram"),
+        matching=TORCH_FREE,
+        perception_interval_steps=interval,
     )
     ref: list = []
     det = _Counting(ref)

@@ -10,10 +10,14 @@ import pytest
 from fakes import room_with_two_openings
 
 from t2nav.agent import AgentConfig, T2NavAgent
+from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.matching import MatchResult
 from t2nav.memory.beliefs import CandidateBeliefs
 from t2nav.perception.config import EncoderConfig
 from t2nav.worlds.toy import two_room_world
+
+#: Toy agents run without torch: the histogram encoder and no Lite0 re-identification.
+TORCH_FREE = MatchingConfig(reid="off")
 
 
 def test_term_belief_resists_one_misleading_view():
@@ -63,7 +67,10 @@ def looping_trajectory(centre=(1.2, 0.0), radius=0.5, per_loop=16, n=56):
 
 def agent_on_hand_map(name):
     world, eps = two_room_world()
-    agent = T2NavAgent(AgentConfig.ablation(name, encoder=EncoderConfig("histogram")), world.config)
+    agent = T2NavAgent(
+        AgentConfig.ablation(name, encoder=EncoderConfig("histogram"), matching=TORCH_FREE),
+        world.config,
+    )
     agent.reset(world.reset(eps[0]), seed=0)
     return agent
 

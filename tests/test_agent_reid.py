@@ -23,7 +23,7 @@ def test_reid_blends_into_the_candidate_score_by_hand():
     sg = SceneGraph()
     sg.nodes[0] = ObjectNode(0, "chair", np.array([3.0, 0.0, 0.4]))
     sg.nodes[1] = ObjectNode(1, "chair", np.array([3.0, 4.0, 0.4]), reid=0.9)
-    off = candidate_scores(gg, sg, None, np.zeros(3), (), MatchingConfig())
+    off = candidate_scores(gg, sg, None, np.zeros(3), (), MatchingConfig(reid="off"))
     assert off[0][0] == off[1][0] == pytest.approx(0.5)  # no feature, no context: 0.5
     cfg = MatchingConfig(reid="place", w_reid=0.4, reid_lo=0.5, reid_hi=1.0)
     on = candidate_scores(gg, sg, None, np.zeros(3), (), cfg)
@@ -40,11 +40,13 @@ def test_matching_config_checks_reid_fields():
         MatchingConfig(reid_lo=1.0, reid_hi=0.5)
 
 
-def test_reid_fields_enter_the_config_hash_when_set():
-    base = AgentConfig().canonical_view()
-    assert not any(k.startswith("matching.reid") or k == "matching.w_reid" for k in base)
-    view = AgentConfig(matching=MatchingConfig(reid="place", w_reid=0.3)).canonical_view()
-    assert view["matching.reid"] == "place" and view["matching.w_reid"] == 0.3
+def test_reid_fields_enter_the_config_hash_unless_off():
+    view = AgentConfig().canonical_view()  # the adopted default changes behaviour: hashed
+    m = MatchingConfig()
+    assert view["matching.reid"] == m.reid != "off"
+    assert (view["matching.w_reid"], view["matching.reid_lo"]) == (m.w_reid, m.reid_lo)
+    off = MatchingConfig(reid="off", w_reid=0.0, reid_lo=0.0, reid_hi=1.0)
+    assert not any("reid" in k for k in AgentConfig(matching=off).canonical_view())
 
 
 def test_scorer_off_and_before_goal():

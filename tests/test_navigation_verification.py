@@ -10,6 +10,7 @@ from fakes import NoIdWorld
 
 from t2nav.agent import AgentConfig, T2NavAgent, run_episode
 from t2nav.core.contracts import Action
+from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.scene_graph import ObjectNode
 from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.verification import Verifier, framing_turn, replay_threshold
@@ -17,10 +18,15 @@ from t2nav.perception.config import DetectorConfig, EncoderConfig
 from t2nav.perception.types import Detection
 from t2nav.worlds.toy import two_room_world
 
+#: Toy agents run without torch: the histogram encoder and no Lite0 re-identification.
+TORCH_FREE = MatchingConfig(reid="off")
+
 
 def toy(name="full", **overrides):
     world, eps = two_room_world()
-    cfg = AgentConfig.ablation(name, encoder=EncoderConfig("histogram"), **overrides)
+    cfg = AgentConfig.ablation(
+        name, encoder=EncoderConfig("histogram"), matching=TORCH_FREE, **overrides
+    )
     return T2NavAgent(cfg, world.config), world, eps
 
 
@@ -109,6 +115,7 @@ def test_episode_without_any_world_id(name):
     cfg = AgentConfig.ablation(
         name,
         encoder=EncoderConfig("histogram"),
+        matching=TORCH_FREE,
         detector=DetectorConfig("learned"),
         perception_interval_steps=1,
     )
@@ -144,7 +151,7 @@ def _fields(cfg: AgentConfig) -> dict:
 
 def test_threshold_replay_is_exact():
     world, eps = two_room_world()
-    hist = AgentConfig(encoder=EncoderConfig("histogram"))
+    hist = AgentConfig(encoder=EncoderConfig("histogram"), matching=TORCH_FREE)
     inf = hist.with_values({"navigator.verify_score": float("inf")})
     ref = T2NavAgent(AgentConfig.ablation("full", **_fields(inf)), world.config)
     out = run_episode(world, eps[0], ref, seed=0)

@@ -7,8 +7,10 @@ configs (:data:`FLAT_FIELDS` maps each old name to its new home), so every shipp
 configuration keeps its hash and the shipped results pass provenance unchanged.
 
 A field added after the shipped runs enters the view, as ``"<section>.<field>"``, only when
-its value differs from its default (the behaviour that existed before it), so adding a
-field never changes the hash of a configuration that does not use it.
+its value differs from the behaviour that existed before it: its default, or, for a field
+whose default changed the behaviour (:data:`BEFORE`), the value that reproduces the old
+behaviour. So adding a field never changes the hash of a configuration that does not use it,
+and a new default that changes what the agent does changes the hash.
 
 Introduced in notebook 06.
 """
@@ -18,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-__all__ = ["EXECUTION_FIELDS", "FLAT_FIELDS", "canonical_view"]
+__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "canonical_view"]
 
 #: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
 #: a field of AgentConfig itself), in the old field order.
@@ -61,6 +63,15 @@ FLAT_FIELDS = {
 #: last floating-point bits (no action changed on 72 ci and train episodes), like the library
 #: versions, and each run's provenance records it instead.
 EXECUTION_FIELDS = (("detector", "backend"), ("encoder", "backend"))
+
+#: Later fields whose default is not the behaviour before them: (section, field) -> the value
+#: that reproduces that behaviour (the re-identification score of issue 19 is on by default).
+BEFORE = {
+    ("matching", "reid"): "off",
+    ("matching", "w_reid"): 0.0,
+    ("matching", "reid_lo"): 0.0,
+    ("matching", "reid_hi"): 1.0,
+}
 
 #: Sections kept whole in the view (as the old configuration nested them).
 WHOLE = ("term", "tslc")
@@ -120,7 +131,8 @@ def canonical_view(config) -> dict[str, Any]:
             for g in dataclasses.fields(value):
                 if (f.name, g.name) in mapped or (f.name, g.name) in EXECUTION_FIELDS:
                     continue
-                if getattr(value, g.name) != _default(g):
+                before = BEFORE.get((f.name, g.name), _default(g))
+                if getattr(value, g.name) != before:
                     out[f"{f.name}.{g.name}"] = _plain(getattr(value, g.name))
         elif value != _default(f):
             out[f.name] = _plain(value)

@@ -4,7 +4,11 @@ The appearance / context weights and the ramps were set once by looking at the f
 scores of the ``ci`` split's 12 episodes (true instance against same-category distractors:
 EfficientNet cosines overlap, 0.51-0.94 against 0.36-0.85, chromaticity coefficients do not,
 >= 0.95 against <= 0.87, except for instances the renderer makes look alike), never on
-``val``.
+``val``. The re-identification score of the verification view (``reid``, its weight and ramp)
+was chosen on the train split's pairs (``t2nav reid measure --split train``,
+``data/reid/train_pairs.md``): dense Lite0 matching was the only candidate that, blended with
+the appearance + context score, raised goal-against-twin AUC on both held-out halves of the
+houses.
 
 Introduced in notebook 05.
 """
@@ -36,10 +40,10 @@ class MatchingConfig:
     context_radius_m: float = 2.5  # design: goal-context objects are looked for this close
     full_score: float = 0.55  # ci: stage "full" from this score / belief on
     # --- re-identification of the verification view (t2nav.perception.reid, issue 19)
-    reid: str = "off"  # train: the score adopted by `t2nav reid measure` ("off": none)
-    w_reid: float = 0.0  # train: its weight against the appearance + context score
-    reid_lo: float = 0.0  # train: raw re-identification score mapped to 0
-    reid_hi: float = 1.0  # train: ... and to 1
+    reid: str = "dense"  # train: the score `t2nav reid measure` adopted ("off": none)
+    w_reid: float = 0.2  # train: its weight beside the appearance + context score
+    reid_lo: float = 8.0  # train: raw score (dense: RANSAC inliers) mapped to 0
+    reid_hi: float = 12.0  # train: ... and to 1
 
     def __post_init__(self) -> None:
         if self.reid not in REID_SCORES:

@@ -5,12 +5,16 @@ the view's side at each verification.
 whole-image Lite0 cosine, :mod:`~t2nav.perception.reid.place`), ``"dense"`` (Lite0 mutual
 nearest-neighbour inliers, :mod:`~t2nav.perception.reid.dense`) or ``"sift"`` / ``"orb"``
 (keypoint inliers, :mod:`~t2nav.perception.reid.local`). It reads RGB only: the goal image
-and the agent's frame, never depth or world ids.
+and the agent's frame, never depth or world ids. The Lite0 scores need torch and the keypoint
+scores OpenCV (the vision extra); without them the agent refuses the configuration (a
+torch-free agent sets ``matching.reid=off``, as it sets the ``"histogram"`` encoder).
 
 Introduced in notebook 04.
 """
 
 from __future__ import annotations
+
+import importlib.util
 
 import numpy as np
 
@@ -39,6 +43,16 @@ class ReidScorer:
     def __init__(self, name: str = "off", threads: int = 1) -> None:
         if name not in REID_SCORES:
             raise ValueError(f"re-identification score must be one of {REID_SCORES}, got {name!r}")
+        if name in ("place", "dense") and importlib.util.find_spec("torch") is None:
+            raise ValueError(
+                f"MatchingConfig.reid = {name!r} runs EfficientNet-Lite0 and needs torch (the "
+                "vision extra); set matching.reid=off to run the agent without it"
+            )
+        if name in ("sift", "orb") and importlib.util.find_spec("cv2") is None:
+            raise ValueError(
+                f"MatchingConfig.reid = {name!r} needs OpenCV (opencv-python-headless, the "
+                "vision extra); set matching.reid=off to run the agent without it"
+            )
         self.name = name
         self.threads = int(threads)
         self._goal = None
