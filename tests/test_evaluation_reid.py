@@ -206,3 +206,23 @@ def test_cli_refuses_val(capsys):
 
     assert main(["measure", "--split", "val", "--out", "unused.json"]) == 2
     assert "val" in capsys.readouterr().err
+
+
+def test_plot_roc_draws_one_line_per_candidate():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from t2nav.evaluation.reid.report import summarise
+    from t2nav.evaluation.reid.roc import plot_roc
+
+    rows = []
+    for i in range(6):
+        g = f"g{i}"
+        rows += [
+            _row("true", i % 2, g, 0.6, 0.9),
+            _row("twin", i % 2, g, 0.5, 0.5),
+            _row("other", i % 2, g, 0.4, 0.6),
+        ]
+    ax = plot_roc(summarise(rows), "twin", names=["baseline", "place"])
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["baseline (1.00)", "place (1.00)"] and len(ax.lines) == 3
