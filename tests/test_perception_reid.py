@@ -73,16 +73,20 @@ def lite0():
 
 
 def test_dense_and_place_separate_same_from_different(lite0):
-    from t2nav.perception.reid.dense import dense_inliers
-    from t2nav.perception.reid.place import place_cosine
+    from t2nav.perception.reid.dense import dense_inliers, dense_maps, dense_score
+    from t2nav.perception.reid.place import place_cosine, place_maps, place_score
 
-    a, b, c = lite0(scene(1)), lite0(shifted(scene(1), 16)), lite0(scene(2))
-    assert a.cells.shape == (15 * 20, 112) and a.grid == (15, 20) and a.pooled.shape == (1280,)
+    a, b, c = dense_maps(scene(1)), dense_maps(shifted(scene(1), 16)), dense_maps(scene(2))
+    assert a.cells.shape == (45 * 60, 40) and a.grid == (45, 60) and a.pooled is None
     assert np.allclose(np.linalg.norm(a.cells, axis=1), 1.0, atol=1e-5)
     same, other = dense_inliers(a, b)[1], dense_inliers(a, c)[1]
     assert same >= 30 and same > 2 * other
-    assert place_cosine(a, a) == pytest.approx(1.0, abs=1e-5)
-    assert place_cosine(a, b) > place_cosine(a, c)
+    assert dense_score(scene(1), shifted(scene(1), 16)) == same
+    p, q, r = place_maps(scene(1)), place_maps(shifted(scene(1), 16)), place_maps(scene(2))
+    assert p.pooled.shape == (1280,) and p.grid == (15, 20)
+    assert place_cosine(p, p) == pytest.approx(1.0, abs=1e-5)
+    assert place_cosine(p, q) > place_cosine(p, r)
+    assert place_score(scene(1), scene(2)) == pytest.approx(place_cosine(p, r), abs=1e-6)
 
 
 def test_lite0_maps_rejects_grey_images(lite0):

@@ -28,10 +28,9 @@ import time
 from t2nav.evaluation.reid.baseline import baseline_score, goal_graph_of
 from t2nav.evaluation.reid.config import ReidPairsConfig
 from t2nav.evaluation.reid.pairs import render_pair
-from t2nav.perception.reid.dense import dense_inliers
+from t2nav.perception.reid.dense import dense_inliers, dense_maps
 from t2nav.perception.reid.local import local_match
-from t2nav.perception.reid.maps import lite0_maps
-from t2nav.perception.reid.place import place_cosine
+from t2nav.perception.reid.place import place_cosine, place_maps
 
 __all__ = ["CANDIDATES", "LOCAL_METHODS", "score_pairs"]
 
@@ -52,12 +51,14 @@ def _ms(t0: float) -> float:
 def _goal_side(world, dataset, pair, im, detector, encoder, cache: dict):
     key = (pair.goal_key, pair.goal_image)
     if key not in cache:
+        ms = {}
         t0 = time.process_time()
-        maps = lite0_maps(im.goal_rgb)
-        maps_ms = _ms(t0)
+        maps = (place_maps(im.goal_rgb), dense_maps(im.goal_rgb))
+        ms["lite0_maps"] = _ms(t0)
         t0 = time.process_time()
         gg = goal_graph_of(im.goal_rgb, im.goal_depth, im.goal_hfov_deg, detector, encoder)
-        cache[key] = (maps, gg, {"lite0_maps": maps_ms, "goal_graph": _ms(t0)})
+        ms["goal_graph"] = _ms(t0)
+        cache[key] = (maps, gg, ms)
     return cache[key]
 
 
@@ -85,15 +86,12 @@ def score_pairs(dataset, world, pairs, detector, encoder, cfg=None, log=None) ->
         gmaps, gg, goal_ms = _goal_side(world, dataset, pair, im, detector, encoder, cache)
         scores, ms, extra = {}, {}, {}
         t0 = time.process_time()
-        vmaps = lite0_maps(im.rgb)
-        maps_ms = _ms(t0)
+        scores["place"] = place_cosine(gmaps[0], place_maps(im.rgb))
+        ms["place"] = _ms(t0)
         t0 = time.process_time()
-        scores["place"] = place_cosine(gmaps, vmaps)
-        ms["place"] = round(maps_ms + _ms(t0), 3)
-        t0 = time.process_time()
-        matches, inliers = dense_inliers(gmaps, vmaps)
+        matches, inliers = dense_inliers(gmaps[1], dense_maps(im.rgb))
         scores["dense"], extra["dense_matches"] = float(inliers), matches
-        ms["dense"] = round(maps_ms + _ms(t0), 3)
+        ms["dense"] = _ms(t0)
         for m in LOCAL_METHODS:
             for name, view in ((m, im.rgb), (f"{m}_hires", im.hires_rgb)):
                 t0 = time.process_time()

@@ -1,13 +1,13 @@
 """Dense matching of EfficientNet-Lite0 feature maps with a geometric consistency check.
 
-The goal image's and the view's mid-level grids (:func:`~t2nav.perception.reid.maps.
-lite0_maps`) are matched cell to cell by **mutual nearest neighbours** in cosine similarity
-(cell a's best match in the view is b and b's best match in the goal is a), kept when the
-cosine is at least ``min_cos``. The matched cell centres must then agree on one motion: a
-RANSAC similarity transform (rotation, uniform scale, translation; OpenCV's
-``estimateAffinePartial2D``) with a threshold of ``ransac_cells`` view cells. The score is
-the inlier count: matches that a single camera change explains, not a pile of look-alike
-textures scattered over the frame.
+The goal image's and the view's grids (:func:`dense_maps`: block 4 of Lite0 at 3 x scale,
+:class:`~t2nav.perception.reid.config.ReidConfig`, chosen on train) are matched cell to
+cell by **mutual nearest neighbours** in cosine similarity (cell a's best match in the view
+is b and b's best match in the goal is a), kept when the cosine is at least ``min_cos``.
+The matched cell centres must then agree on one motion: a RANSAC similarity transform
+(rotation, uniform scale, translation; OpenCV's ``estimateAffinePartial2D``) with a
+threshold of ``ransac_cells`` view cells. The score is the inlier count: matches that a
+single camera change explains, not look-alike textures scattered over the frame.
 
 Introduced in notebook 04.
 """
@@ -16,12 +16,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from t2nav.perception.reid.config import ReidConfig
 from t2nav.perception.reid.maps import Lite0Maps, lite0_maps
 
-__all__ = ["dense_inliers", "dense_score", "mutual_matches"]
+__all__ = ["dense_inliers", "dense_maps", "dense_score", "mutual_matches"]
 
 
-def mutual_matches(a: np.ndarray, b: np.ndarray, min_cos: float = 0.5) -> np.ndarray:
+def mutual_matches(
+    a: np.ndarray, b: np.ndarray, min_cos: float = ReidConfig.dense_min_cos
+) -> np.ndarray:
     """(k, 2) index pairs (row of ``a``, row of ``b``) that are mutual nearest neighbours.
 
     ``a`` (n, C), ``b`` (m, C): L2-normalised rows. Introduced in notebook 04.
@@ -36,7 +39,10 @@ def mutual_matches(a: np.ndarray, b: np.ndarray, min_cos: float = 0.5) -> np.nda
 
 
 def dense_inliers(
-    goal: Lite0Maps, view: Lite0Maps, min_cos: float = 0.5, ransac_cells: float = 1.5
+    goal: Lite0Maps,
+    view: Lite0Maps,
+    min_cos: float = ReidConfig.dense_min_cos,
+    ransac_cells: float = ReidConfig.dense_ransac_cells,
 ) -> tuple[int, int]:
     """(mutual matches, RANSAC similarity inliers) between two images' Lite0 grids.
 
@@ -57,9 +63,20 @@ def dense_inliers(
     return len(pairs), 0 if inl is None else int(inl.sum())
 
 
-def dense_score(goal_rgb, view_rgb, min_cos: float = 0.5) -> float:
+def dense_maps(rgb, config: ReidConfig | None = None) -> Lite0Maps:
+    """The Lite0 grid the dense matcher reads (``config``'s scale and block, no head).
+
+    Introduced in notebook 04.
+    """
+    cfg = config if config is not None else ReidConfig()
+    return lite0_maps(rgb, cfg.dense_scale, cfg.dense_block, cfg.threads, head=False)
+
+
+def dense_score(goal_rgb, view_rgb, config: ReidConfig | None = None) -> float:
     """RANSAC inlier count of the mutual Lite0 matches of two RGB images.
 
     Introduced in notebook 04.
     """
-    return float(dense_inliers(lite0_maps(goal_rgb), lite0_maps(view_rgb), min_cos)[1])
+    cfg = config if config is not None else ReidConfig()
+    g, v = dense_maps(goal_rgb, cfg), dense_maps(view_rgb, cfg)
+    return float(dense_inliers(g, v, cfg.dense_min_cos, cfg.dense_ransac_cells)[1])

@@ -1,14 +1,16 @@
 """EfficientNet-Lite0 feature maps of a whole image: a mid-level grid and the pooled head.
 
 One forward pass of the kit's ImageNet EfficientNet-Lite0 (:func:`t2nav.perception.lite0.
-efficientnet_lite0`, no new weights) over the whole image, resized by ``scale`` (2 x: a
-160 x 120 view becomes 320 x 240), gives
+efficientnet_lite0`, no new weights) over the whole image, resized by ``scale`` (3 x: a
+160 x 120 view becomes 480 x 360), gives
 
-- the output of block ``block`` (10: the last 112-channel block, stride 16), a (h, w, 112)
-  grid of L2-normalised cell descriptors with each cell's centre in the original image's
-  pixels (the dense matcher's input, :mod:`~t2nav.perception.reid.dense`), and
-- ``extract_features`` averaged over space (1280-d, L2-normalised), the whole-image place
-  descriptor (:mod:`~t2nav.perception.reid.place`).
+- the output of block ``block`` (4: the last 40-channel block, stride 8; 10: the last
+  112-channel block, stride 16), a (h, w, C) grid of L2-normalised cell descriptors with
+  each cell's centre in the original image's pixels (the dense matcher's input,
+  :mod:`~t2nav.perception.reid.dense`), and
+- with ``head``, ``extract_features`` averaged over space (1280-d, L2-normalised), the
+  whole-image place descriptor (:mod:`~t2nav.perception.reid.place`); without it the pass
+  stops after ``block``.
 
 Introduced in notebook 04.
 """
@@ -20,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2nav.perception.lite0 import efficientnet_lite0
+from t2nav.perception.reid.config import ReidConfig
 
 __all__ = ["Lite0Maps", "lite0_maps"]
 
@@ -36,7 +39,7 @@ class Lite0Maps:
     cells : (n, C) float32, L2-normalised mid-level descriptors, row-major over the grid
     centres : (n, 2) float32, (u, v) cell centres in the original image, pixels
     grid : (h, w), the grid's shape
-    pooled : (1280,) float32, the L2-normalised pooled head
+    pooled : (1280,) float32, the L2-normalised pooled head, or None (``head=False``)
 
     Introduced in notebook 04.
     """
@@ -44,14 +47,20 @@ class Lite0Maps:
     cells: np.ndarray
     centres: np.ndarray
     grid: tuple[int, int]
-    pooled: np.ndarray
+    pooled: np.ndarray | None
 
 
 def _l2(x: np.ndarray) -> np.ndarray:
     return x / np.maximum(np.linalg.norm(x, axis=-1, keepdims=True), 1e-12)
 
 
-def lite0_maps(rgb, scale: float = 2.0, block: int = 10, threads: int = 1) -> Lite0Maps:
+def lite0_maps(
+    rgb,
+    scale: float = ReidConfig.dense_scale,
+    block: int = ReidConfig.dense_block,
+    threads: int = ReidConfig.threads,
+    head: bool = True,
+) -> Lite0Maps:
     """Mid-level grid and pooled head of ``rgb`` (H, W, 3) uint8 (see the module docstring).
 
     Introduced in notebook 04.
@@ -80,12 +89,16 @@ def lite0_maps(rgb, scale: float = 2.0, block: int = 10, threads: int = 1) -> Li
                 y = b(y)
                 if i == block:
                     mid = y
-            head = model._swish(model._bn1(model._conv_head(y))).mean((2, 3))[0]
+                    if not head:
+                        break
+            pooled = None
+            if head:
+                pooled = model._swish(model._bn1(model._conv_head(y))).mean((2, 3))[0].numpy()
     finally:
         torch.set_num_threads(prev)
     c, h, w = mid.shape[1:]
     cells = _l2(mid[0].permute(1, 2, 0).reshape(h * w, c).numpy().astype(np.float32))
     vv, uu = np.meshgrid(np.arange(h), np.arange(w), indexing="ij")
     centres = np.stack([(uu.ravel() + 0.5) * W / w, (vv.ravel() + 0.5) * H / h], axis=1)
-    pooled = _l2(head.numpy().astype(np.float32))
+    pooled = None if pooled is None else _l2(pooled.astype(np.float32))
     return Lite0Maps(cells, centres.astype(np.float32), (int(h), int(w)), pooled)

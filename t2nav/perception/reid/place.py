@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from t2nav.perception.reid.config import ReidConfig
 from t2nav.perception.reid.maps import Lite0Maps, lite0_maps
 
-__all__ = ["place_cosine", "place_score"]
+__all__ = ["place_cosine", "place_maps", "place_score"]
 
 
 def place_cosine(goal: Lite0Maps, view: Lite0Maps) -> float:
@@ -22,9 +23,18 @@ def place_cosine(goal: Lite0Maps, view: Lite0Maps) -> float:
     return float(np.dot(goal.pooled, view.pooled))
 
 
-def place_score(goal_rgb, view_rgb) -> float:
+def place_maps(rgb, config: ReidConfig | None = None) -> Lite0Maps:
+    """The Lite0 pass the place descriptor reads (``place_scale``, with the head).
+
+    Introduced in notebook 04.
+    """
+    cfg = config if config is not None else ReidConfig()
+    return lite0_maps(rgb, cfg.place_scale, 10, cfg.threads, head=True)
+
+
+def place_score(goal_rgb, view_rgb, config: ReidConfig | None = None) -> float:
     """Cosine of the pooled Lite0 embeddings of two whole RGB images.
 
     Introduced in notebook 04.
     """
-    return place_cosine(lite0_maps(goal_rgb), lite0_maps(view_rgb))
+    return place_cosine(place_maps(goal_rgb, config), place_maps(view_rgb, config))

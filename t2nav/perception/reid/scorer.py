@@ -18,10 +18,10 @@ import importlib.util
 
 import numpy as np
 
-from t2nav.perception.reid.dense import dense_inliers
+from t2nav.perception.reid.config import ReidConfig
+from t2nav.perception.reid.dense import dense_inliers, dense_maps
 from t2nav.perception.reid.local import local_score
-from t2nav.perception.reid.maps import lite0_maps
-from t2nav.perception.reid.place import place_cosine
+from t2nav.perception.reid.place import place_cosine, place_maps
 
 __all__ = ["REID_SCORES", "ReidScorer"]
 
@@ -35,12 +35,12 @@ class ReidScorer:
     Parameters
     ----------
     name : one of :data:`REID_SCORES`
-    threads : int, torch threads of the Lite0 pass
+    config : ReidConfig, the Lite0 candidates' settings
 
     Introduced in notebook 04.
     """
 
-    def __init__(self, name: str = "off", threads: int = 1) -> None:
+    def __init__(self, name: str = "off", config: ReidConfig | None = None) -> None:
         if name not in REID_SCORES:
             raise ValueError(f"re-identification score must be one of {REID_SCORES}, got {name!r}")
         if name in ("place", "dense") and importlib.util.find_spec("torch") is None:
@@ -54,13 +54,15 @@ class ReidScorer:
                 "vision extra); set matching.reid=off to run the agent without it"
             )
         self.name = name
-        self.threads = int(threads)
+        self.config = config if config is not None else ReidConfig()
         self._goal = None
 
     def set_goal(self, goal_rgb) -> None:
         """Compute the goal image's side (its Lite0 maps; the image itself for keypoints)."""
-        if self.name in ("place", "dense"):
-            self._goal = lite0_maps(goal_rgb, threads=self.threads)
+        if self.name == "place":
+            self._goal = place_maps(goal_rgb, self.config)
+        elif self.name == "dense":
+            self._goal = dense_maps(goal_rgb, self.config)
         elif self.name != "off":
             self._goal = np.asarray(goal_rgb)
 
@@ -72,7 +74,8 @@ class ReidScorer:
             raise ValueError("ReidScorer.score: no goal image (call set_goal first)")
         if self.name in ("sift", "orb"):
             return local_score(self._goal, view_rgb, self.name)
-        view = lite0_maps(view_rgb, threads=self.threads)
         if self.name == "place":
-            return place_cosine(self._goal, view)
-        return float(dense_inliers(self._goal, view)[1])
+            return place_cosine(self._goal, place_maps(view_rgb, self.config))
+        cfg = self.config
+        view = dense_maps(view_rgb, cfg)
+        return float(dense_inliers(self._goal, view, cfg.dense_min_cos, cfg.dense_ransac_cells)[1])
