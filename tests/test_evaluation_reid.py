@@ -226,3 +226,22 @@ def test_plot_roc_draws_one_line_per_candidate():
     ax = plot_roc(summarise(rows), "twin", names=["baseline", "place"])
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels == ["baseline (1.00)", "place (1.00)"] and len(ax.lines) == 3
+
+
+@needs_world
+def test_dense_sweep_on_a_tiny_grid(ci_world):
+    pytest.importorskip("torch")
+    pytest.importorskip("efficientnet_lite_pytorch")
+    from t2nav.evaluation.reid.pairs import build_pairs
+    from t2nav.evaluation.reid.sweep import pairs_from_rows, sweep_dense
+
+    ds, world = ci_world
+    pairs = build_pairs(ds, world, ReidPairsConfig(max_pairs_per_kind=2))
+    assert pairs_from_rows([p.to_dict() for p in pairs]) == pairs
+    grid = {"scale": (1.0,), "block": (4, 7), "min_cos": (0.5,), "ransac_cells": (1.5,)}
+    rows = sweep_dense(ds, world, pairs, grid)
+    assert [(r["block"], r["scale"]) for r in sorted(rows, key=lambda r: r["block"])] == [
+        (4, 1.0),
+        (7, 1.0),
+    ]
+    assert all(0.0 <= r["auc_twin"] <= 1.0 and 0.0 <= r["auc_other"] <= 1.0 for r in rows)

@@ -23,6 +23,7 @@ from t2nav.evaluation.reid.config import ReidPairsConfig
 from t2nav.evaluation.reid.measure import score_pairs
 from t2nav.evaluation.reid.pairs import build_pairs
 from t2nav.evaluation.reid.report import markdown, summarise
+from t2nav.evaluation.reid.sweep import DENSE_GRID, pairs_from_rows, sweep_dense
 from t2nav.evaluation.runs.gitinfo import run_provenance
 from t2nav.perception.config import DetectorConfig, EncoderConfig
 from t2nav.perception.detectors import make_detector
@@ -44,6 +45,9 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--episodes-root", default=None, help="folder of split folders")
     r = sub.add_parser("report", help="summarise a measure file's pairs again (no rendering)")
     r.add_argument("path", type=Path, help="a 't2nav reid measure' JSON, rewritten in place")
+    d = sub.add_parser("sweep-dense", help="the dense matcher's settings swept on a measure file")
+    d.add_argument("path", type=Path, help="a 't2nav reid measure' JSON (its pairs)")
+    d.add_argument("--out", type=Path, required=True, help="sweep JSON")
     return p
 
 
@@ -69,6 +73,7 @@ def _measure(args) -> int:
         "detector": args.detector,
         "config": asdict(cfg),
         "commit": run_provenance(exclude=[args.out.parent]).git_commit,
+        "episodes_root": args.episodes_root,
         "command": "t2nav reid " + " ".join(sys.argv[2:] if len(sys.argv) > 2 else []),
     }
     report = summarise(rows, meta)
@@ -83,8 +88,29 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "measure":
         return _measure(args)
     doc = json.loads(args.path.read_text())
+    if args.command == "sweep-dense":
+        return _sweep(args, doc)
     report = summarise(doc["pairs"], doc["report"].get("meta"))
     _write(args.path, report, doc["pairs"])
+    return 0
+
+
+def _sweep(args, doc: dict) -> int:
+    split = doc["report"]["meta"].get("split", "train")
+    if split == "val":
+        print("t2nav reid: refusing a val measure file", file=sys.stderr)
+        return 2
+    dataset = load_split(doc["report"]["meta"].get("episodes_root"), split)
+    world = MiniHouseWorld(render_ids=True)
+    t0 = time.time()
+    log = lambda msg: print(f"[{time.time() - t0:7.1f} s] {msg}", flush=True)  # noqa: E731
+    rows = sweep_dense(dataset, world, pairs_from_rows(doc["pairs"]), log=log)
+    world.close()
+    meta = {"split": split, "from": str(args.path), "commit": run_provenance().git_commit}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps({"meta": meta, "grid": DENSE_GRID, "rows": rows}, indent=1))
+    for r in rows[:10]:
+        print(r)
     return 0
 
 

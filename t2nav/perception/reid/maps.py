@@ -24,7 +24,7 @@ import numpy as np
 from t2nav.perception.lite0 import efficientnet_lite0
 from t2nav.perception.reid.config import ReidConfig
 
-__all__ = ["Lite0Maps", "lite0_maps"]
+__all__ = ["Lite0Maps", "lite0_grids", "lite0_maps"]
 
 _MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
 _STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
@@ -65,17 +65,33 @@ def lite0_maps(
 
     Introduced in notebook 04.
     """
+    return lite0_grids(rgb, scale, (block,), threads, head)[int(block)]
+
+
+def lite0_grids(
+    rgb, scale: float, blocks, threads: int = ReidConfig.threads, head: bool = False
+) -> dict[int, Lite0Maps]:
+    """:func:`lite0_maps` of several blocks from one forward pass: block -> Lite0Maps.
+
+    Introduced in notebook 04.
+    """
     import torch
     import torch.nn.functional as F
 
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3:
         raise ValueError(f"lite0_maps: rgb must be (H, W, 3), got shape {rgb.shape}")
+    blocks = sorted({int(b) for b in blocks})
     model = efficientnet_lite0()
+    if not blocks or blocks[0] < 0 or blocks[-1] >= len(model._blocks):
+        raise ValueError(
+            f"lite0_maps: blocks must lie in [0, {len(model._blocks) - 1}], got {blocks}"
+        )
     H, W = rgb.shape[:2]
     size = (max(32, int(round(H * scale))), max(32, int(round(W * scale))))
     prev = torch.get_num_threads()
     torch.set_num_threads(int(threads))
+    mids, pooled = {}, None
     try:
         with torch.inference_mode():
             x = torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1).float()[None] / 255
@@ -84,21 +100,21 @@ def lite0_maps(
                 1, 3, 1, 1
             )
             y = model._swish(model._bn0(model._conv_stem(x)))
-            mid = None
             for i, b in enumerate(model._blocks):
                 y = b(y)
-                if i == block:
-                    mid = y
-                    if not head:
+                if i in blocks:
+                    mids[i] = y[0].permute(1, 2, 0).numpy().astype(np.float32)
+                    if not head and i == blocks[-1]:
                         break
-            pooled = None
             if head:
                 pooled = model._swish(model._bn1(model._conv_head(y))).mean((2, 3))[0].numpy()
     finally:
         torch.set_num_threads(prev)
-    c, h, w = mid.shape[1:]
-    cells = _l2(mid[0].permute(1, 2, 0).reshape(h * w, c).numpy().astype(np.float32))
-    vv, uu = np.meshgrid(np.arange(h), np.arange(w), indexing="ij")
-    centres = np.stack([(uu.ravel() + 0.5) * W / w, (vv.ravel() + 0.5) * H / h], axis=1)
     pooled = None if pooled is None else _l2(pooled.astype(np.float32))
-    return Lite0Maps(cells, centres.astype(np.float32), (int(h), int(w)), pooled)
+    out = {}
+    for i, m in mids.items():
+        h, w, c = m.shape
+        vv, uu = np.meshgrid(np.arange(h), np.arange(w), indexing="ij")
+        centres = np.stack([(uu.ravel() + 0.5) * W / w, (vv.ravel() + 0.5) * H / h], axis=1)
+        out[i] = Lite0Maps(_l2(m.reshape(h * w, c)), centres.astype(np.float32), (h, w), pooled)
+    return out
