@@ -41,9 +41,9 @@ class MatchingConfig:
     full_score: float = 0.55  # ci: stage "full" from this score / belief on
     # --- re-identification of the verification view (t2nav.perception.reid, issue 19)
     reid: str = "dense"  # train: the score `t2nav reid measure` adopted ("off": none)
-    w_reid: float = 0.2  # train: its weight beside the appearance + context score
-    reid_lo: float = 8.0  # train: raw score (dense: RANSAC inliers) mapped to 0
-    reid_hi: float = 12.0  # train: ... and to 1
+    w_reid: float = 0.35  # train: its weight beside the appearance + context score
+    reid_lo: float = 7.0  # train: raw score (dense: RANSAC inliers) mapped to 0
+    reid_hi: float = 18.0  # train: ... and to 1
 
     def __post_init__(self) -> None:
         if self.reid not in REID_SCORES:

@@ -55,6 +55,7 @@ def _measure(args) -> int:
     if args.split == "val":
         print("t2nav reid: refusing split 'val' (choices are made on train)", file=sys.stderr)
         return 2
+    prov = run_provenance(exclude=[args.out.parent])  # the code this run starts from
     cfg = ReidPairsConfig()
     if args.max_pairs is not None:
         cfg = replace(cfg, max_pairs_per_kind=int(args.max_pairs))
@@ -72,7 +73,8 @@ def _measure(args) -> int:
         "split": args.split,
         "detector": args.detector,
         "config": asdict(cfg),
-        "commit": run_provenance(exclude=[args.out.parent]).git_commit,
+        "commit": prov.git_commit,
+        "tree_clean": prov.tree_clean,
         "episodes_root": args.episodes_root,
         "command": "t2nav reid " + " ".join(sys.argv[2:] if len(sys.argv) > 2 else []),
     }
