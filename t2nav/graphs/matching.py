@@ -15,7 +15,10 @@ scores ``full_score`` or more: explore with frontiers pulled toward the matched 
 look closer at candidates), ``full`` (a candidate scores at least ``full_score``: approach and
 verify it).
 
-Candidate scores are :mod:`t2nav.graphs.scores`'s.
+Candidate scores are :mod:`t2nav.graphs.scores`'s: appearance and context, and, for a
+candidate whose verification view was judged, the re-identification score of that view
+against the goal image (``MatchingConfig.reid``; dense Lite0 matching), where UniGoal's last
+stage matches keypoints with LightGlue.
 
 Introduced in notebook 05.
 """
