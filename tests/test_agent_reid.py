@@ -45,8 +45,10 @@ def test_reid_fields_enter_the_config_hash_unless_off():
     m = MatchingConfig()
     assert view["matching.reid"] == m.reid != "off"
     assert (view["matching.w_reid"], view["matching.reid_lo"]) == (m.w_reid, m.reid_lo)
-    off = MatchingConfig(reid="off", w_reid=0.0, reid_lo=0.0, reid_hi=1.0)
-    assert not any("reid" in k for k in AgentConfig(matching=off).canonical_view())
+    legacy = AgentConfig(matching=MatchingConfig(reid="off", w_reid=0.0, reid_lo=0.0, reid_hi=1.0))
+    off = AgentConfig(matching=MatchingConfig(reid="off"))  # weight and ramp act through reid
+    assert not any("reid" in k for k in off.canonical_view())
+    assert off.canonical_view() == legacy.canonical_view()
 
 
 def test_scorer_off_and_before_goal():

@@ -10,7 +10,8 @@ A field added after the shipped runs enters the view, as ``"<section>.<field>"``
 its value differs from the behaviour that existed before it: its default, or, for a field
 whose default changed the behaviour (:data:`BEFORE`), the value that reproduces the old
 behaviour. So adding a field never changes the hash of a configuration that does not use it,
-and a new default that changes what the agent does changes the hash.
+and a new default that changes what the agent does changes the hash. Fields that act only
+through a switch (:data:`SWITCHED`) leave the view while the switch is off.
 
 Introduced in notebook 06.
 """
@@ -20,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "canonical_view"]
+__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "SWITCHED", "canonical_view"]
 
 #: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
 #: a field of AgentConfig itself), in the old field order.
@@ -71,6 +72,14 @@ BEFORE = {
     ("matching", "w_reid"): 0.0,
     ("matching", "reid_lo"): 0.0,
     ("matching", "reid_hi"): 1.0,
+}
+
+#: Later fields that act only through a switch: (section, field) -> (switch field, its off
+#: value); with the switch off they leave the view (they change nothing then).
+SWITCHED = {
+    ("matching", "w_reid"): ("reid", "off"),
+    ("matching", "reid_lo"): ("reid", "off"),
+    ("matching", "reid_hi"): ("reid", "off"),
 }
 
 #: Sections kept whole in the view (as the old configuration nested them).
@@ -132,6 +141,9 @@ def canonical_view(config) -> dict[str, Any]:
                 if (f.name, g.name) in mapped or (f.name, g.name) in EXECUTION_FIELDS:
                     continue
                 before = BEFORE.get((f.name, g.name), _default(g))
+                switch = SWITCHED.get((f.name, g.name))
+                if switch is not None and getattr(value, switch[0]) == switch[1]:
+                    continue
                 if getattr(value, g.name) != before:
                     out[f"{f.name}.{g.name}"] = _plain(getattr(value, g.name))
         elif value != _default(f):
