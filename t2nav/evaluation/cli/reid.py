@@ -118,6 +118,8 @@ def _sweep(args, doc: dict) -> int:
 
 def _write(path: Path, report: dict, rows: list[dict]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({"report": report, "pairs": rows}, indent=1) + "\n")
+    pairs = ",\n".join(json.dumps(r, separators=(",", ":")) for r in rows)  # a pair a line
+    head = json.dumps({"report": report}, indent=1)[:-2]
+    path.write_text(f'{head},\n "pairs": [\n{pairs}\n]}}\n')
     path.with_suffix(".md").write_text(markdown(report))
     print(markdown(report))
