@@ -7,9 +7,12 @@ configs (:data:`FLAT_FIELDS` maps each old name to its new home), so every shipp
 configuration keeps its hash and the shipped results pass provenance unchanged.
 
 A field added after the shipped runs enters the view, as ``"<section>.<field>"``, only when
-its value differs from its default (the behaviour that existed before it), so adding a
-field never changes the hash of a configuration that does not use it. ``loops`` enters only
-as ``"oracle"``: ``"tslc"`` and ``"off"`` say what ``use_tslc`` already says
+its value differs from the behaviour that existed before it: its default, or, for a field
+whose default changed the behaviour (:data:`BEFORE`), the value that reproduces the old
+behaviour. So adding a field never changes the hash of a configuration that does not use it,
+and a new default that changes what the agent does changes the hash. Fields that act only
+through a switch (:data:`SWITCHED`) leave the view while the switch is off. ``loops`` enters
+only as ``"oracle"``: ``"tslc"`` and ``"off"`` say what ``use_tslc`` already says
 (:meth:`~t2nav.agent.config.AgentConfig.loop_mode`).
 
 Introduced in notebook 06.
@@ -20,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-__all__ = ["EXECUTION_FIELDS", "FLAT_FIELDS", "canonical_view"]
+__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "SWITCHED", "canonical_view"]
 
 #: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
 #: a field of AgentConfig itself), in the old field order.
@@ -63,6 +66,23 @@ FLAT_FIELDS = {
 #: last floating-point bits (no action changed on 72 ci and train episodes), like the library
 #: versions, and each run's provenance records it instead.
 EXECUTION_FIELDS = (("detector", "backend"), ("encoder", "backend"))
+
+#: Later fields whose default is not the behaviour before them: (section, field) -> the value
+#: that reproduces that behaviour (the re-identification score of issue 19 is on by default).
+BEFORE = {
+    ("matching", "reid"): "off",
+    ("matching", "w_reid"): 0.0,
+    ("matching", "reid_lo"): 0.0,
+    ("matching", "reid_hi"): 1.0,
+}
+
+#: Later fields that act only through a switch: (section, field) -> (switch field, its off
+#: value); with the switch off they leave the view (they change nothing then).
+SWITCHED = {
+    ("matching", "w_reid"): ("reid", "off"),
+    ("matching", "reid_lo"): ("reid", "off"),
+    ("matching", "reid_hi"): ("reid", "off"),
+}
 
 #: Sections kept whole in the view (as the old configuration nested them).
 WHOLE = ("term", "tslc")
@@ -122,7 +142,11 @@ def canonical_view(config) -> dict[str, Any]:
             for g in dataclasses.fields(value):
                 if (f.name, g.name) in mapped or (f.name, g.name) in EXECUTION_FIELDS:
                     continue
-                if getattr(value, g.name) != _default(g):
+                before = BEFORE.get((f.name, g.name), _default(g))
+                switch = SWITCHED.get((f.name, g.name))
+                if switch is not None and getattr(value, switch[0]) == switch[1]:
+                    continue
+                if getattr(value, g.name) != before:
                     out[f"{f.name}.{g.name}"] = _plain(getattr(value, g.name))
         elif f.name == "loops":
             if value == "oracle":

@@ -4,7 +4,11 @@ The appearance / context weights and the ramps were set once by looking at the f
 scores of the ``ci`` split's 12 episodes (true instance against same-category distractors:
 EfficientNet cosines overlap, 0.51-0.94 against 0.36-0.85, chromaticity coefficients do not,
 >= 0.95 against <= 0.87, except for instances the renderer makes look alike), never on
-``val``.
+``val``. The re-identification score of the verification view (``reid``, its weight and ramp)
+was chosen on the train split's pairs (``t2nav reid measure --split train``,
+``data/reid/train_pairs.md``): dense Lite0 matching was the only candidate that, blended with
+the appearance + context score, raised goal-against-twin AUC on both held-out halves of the
+houses.
 
 Introduced in notebook 05.
 """
@@ -12,6 +16,8 @@ Introduced in notebook 05.
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+from t2nav.perception.reid.scorer import REID_SCORES
 
 __all__ = ["MatchingConfig"]
 
@@ -33,13 +39,20 @@ class MatchingConfig:
     colour_hi: float = 0.95  # ci: ... and to colour score 1
     context_radius_m: float = 2.5  # design: goal-context objects are looked for this close
     full_score: float = 0.55  # ci: stage "full" from this score / belief on
+    # --- re-identification of the verification view (t2nav.perception.reid, issue 19)
+    reid: str = "dense"  # train: the score `t2nav reid measure` adopted ("off": none)
+    w_reid: float = 0.35  # train: its weight beside the appearance + context score
+    reid_lo: float = 7.0  # train: raw score (dense: RANSAC inliers) mapped to 0
+    reid_hi: float = 18.0  # train: ... and to 1
 
     def __post_init__(self) -> None:
-        for name in ("w_feature", "w_colour"):
+        if self.reid not in REID_SCORES:
+            raise ValueError(f"MatchingConfig.reid must be one of {REID_SCORES}, got {self.reid!r}")
+        for name in ("w_feature", "w_colour", "w_reid"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"MatchingConfig.{name} must lie in [0, 1], got {value!r}")
-        for lo, hi in (("cos_lo", "cos_hi"), ("colour_lo", "colour_hi")):
+        for lo, hi in (("cos_lo", "cos_hi"), ("colour_lo", "colour_hi"), ("reid_lo", "reid_hi")):
             if not getattr(self, lo) < getattr(self, hi):
                 raise ValueError(
                     f"MatchingConfig.{lo} must be < {hi}, got {getattr(self, lo)!r} and "
