@@ -194,10 +194,15 @@ def test_the_fixture_reproduces_the_shipped_hashes():
 
 @pytest.mark.parametrize("perception", ["oracle", "learned"])
 @pytest.mark.parametrize("name", ABLATIONS)
-def test_canonical_view_keeps_the_shipped_hash(name, perception):
+def test_canonical_view_keeps_the_v2_hash_with_the_v2_behaviour(name, perception):
+    """Benchmark v2's runs (the fixture) had no re-identification: with it off, their views
+    and hashes come back exactly; with the new default (dense) the hash differs."""
     doc = _shipped()
     key = f"{perception}/{name}"
-    cfg = AgentConfig.ablation(name, detector=DetectorConfig(perception))
+    det = DetectorConfig(perception)
+    new = AgentConfig.ablation(name, detector=det)
+    assert _old_hash(new.canonical_view(), doc["world"]) != doc["hashes"][key]
+    cfg = AgentConfig.ablation(name, detector=det, matching=MatchingConfig(reid="off"))
     view = cfg.canonical_view()
     assert view == doc["agents"][key]
     assert _old_hash(view, doc["world"]) == doc["hashes"][key]

@@ -151,7 +151,7 @@ def test_baseline_scores_the_true_instance_with_the_oracle(ci_world):
         {int(o["id"]): o["category"] for o in world.load_scene(pair.scene_id).objects}
     )
     ig = ds.goals[pair.goal_key].image_goals[pair.goal_image]
-    from t2nav.core.frames import quaternion_to_yaw
+    from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw
 
     _, _, gids = world.render_view(
         ig.position,
@@ -159,6 +159,7 @@ def test_baseline_scores_the_true_instance_with_the_oracle(ci_world):
         ig.hfov,
         tuple(ig.image_dimensions),
         pair.scene_id,
+        pitch_rad=quaternion_to_pitch(ig.rotation),
     )
     _, depth, ids = world.render_agent_view(pair.position, pair.yaw, scene_id=pair.scene_id)
     from t2nav.core.contracts import GoalImage

@@ -31,7 +31,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from t2nav.core.frames import quaternion_to_yaw, wrap_angle
+from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw, wrap_angle
 from t2nav.evaluation.reid.config import KINDS, ReidPairsConfig
 from t2nav.navigation.verification import framing_turn
 from t2nav.worlds.config import WorldConfig
@@ -238,6 +238,7 @@ def render_pair(world, dataset, pair: ReidPair, cfg: ReidPairsConfig | None = No
         size=(h, w),
         scene_id=pair.scene_id,
         ids=False,
+        pitch_rad=quaternion_to_pitch(ig.rotation),
     )
     rgb, depth, ids = world.render_agent_view(pair.position, pair.yaw, scene_id=pair.scene_id)
     wc = world.config
