@@ -8,7 +8,8 @@ EfficientNet cosines overlap, 0.51-0.94 against 0.36-0.85, chromaticity coeffici
 was chosen on the train split's pairs (``t2nav reid measure --split train``,
 ``data/reid/train_pairs.md``): dense Lite0 matching was the only candidate that, blended with
 the appearance + context score, raised goal-against-twin AUC on both held-out halves of the
-houses.
+houses, on benchmark v2's goal images and again on v3's; the weight and ramp are v3's fit on
+all train pairs (v2's fit was 0.35 and 7-18 inliers).
 
 Introduced in notebook 05.
 """
@@ -42,8 +43,8 @@ class MatchingConfig:
     # --- re-identification of the verification view (t2nav.perception.reid, issue 19)
     reid: str = "dense"  # train: the score `t2nav reid measure` adopted ("off": none)
     w_reid: float = 0.35  # train: its weight beside the appearance + context score
-    reid_lo: float = 7.0  # train: raw score (dense: RANSAC inliers) mapped to 0
-    reid_hi: float = 18.0  # train: ... and to 1
+    reid_lo: float = 6.0  # train: raw score (dense: RANSAC inliers) mapped to 0
+    reid_hi: float = 20.0  # train: ... and to 1
 
     def __post_init__(self) -> None:
         if self.reid not in REID_SCORES:
