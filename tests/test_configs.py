@@ -183,13 +183,13 @@ def _shipped():
     return json.loads(SHIPPED.read_text())
 
 
-def test_the_fixture_reproduces_the_shipped_hashes():
+def test_the_fixture_reproduces_the_v2_hashes():
+    """The fixture's views hash to the config_hash of benchmark v2's shipped lines (retired
+    with benchmark v3; they remain in the history at aa789b4, data/results/embedded_val)."""
     doc = _shipped()
-    results = Path(__file__).parents[1] / "data" / "results" / "embedded_val"
     assert len(doc["agents"]) == 8
     for key, agent in doc["agents"].items():
-        line = json.loads((results / f"{key}.jsonl").read_text().splitlines()[0])
-        assert _old_hash(agent, doc["world"]) == doc["hashes"][key] == line["config_hash"], key
+        assert _old_hash(agent, doc["world"]) == doc["hashes"][key], key
 
 
 @pytest.mark.parametrize("perception", ["oracle", "learned"])
