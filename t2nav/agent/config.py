@@ -45,35 +45,43 @@ LOOP_MODES = ("tslc", "oracle", "off")
 #: (``full+rec_oracle+loops_oracle``): suffix -> (field, value).
 ORACLE_SUFFIXES = {"rec_oracle": ("recognition", "oracle"), "loops_oracle": ("loops", "oracle")}
 
-#: The ``t2nav calibrate`` runs that set the verify thresholds and the agent's TSLC guards
-#: (train split, stratified by category x look-alike; never val). Numbers are SR@1m replayed
-#: exactly from the runs at ``verify_score = inf`` (baseline / term).
+#: The ``t2nav calibrate`` runs that set the verify thresholds, ``navigator.approach_score``,
+#: ``navigator.final_guess_frac`` and the agent's TSLC guards (train split, stratified by
+#: category x look-alike; never val). Their JSON is ``data/calibration/<perception>_grid.json``
+#: (every threshold's row with its runs' commit) and ``<perception>.json`` (the chosen pair
+#: re-analysed, with its TSLC sweep). SR / SPL at 1.0 m, replayed exactly from the runs at
+#: ``verify_score = inf`` (baseline / term, 32 episodes each).
 CALIBRATION_RUNS = {
     "oracle": (
-        "t2nav calibrate --split train --perception oracle --episodes 48 (commit c1a2c0f, "
-        "perception every 2 steps while exploring, 2026-12-17, 96 runs, 757 s with 2 workers): "
-        "verify_score 0.725 maximises the mean SR (0.667 / 0.708; 0.625: 0.625 / 0.625; the old "
-        "shared 0.55: 0.604 / 0.542). TSLC (theta_w, min_features, exclude_recent) alone: "
-        "(3.0, 1, 6) F1 0.655 (P 0.620, R 0.694); (2.0, 1, 6) F1 0.633 (P 0.612, R 0.655); "
-        "paper (2.0, 0, 0): F1 0.414 (P 0.261, R 1.0, fires in every episode)"
+        "t2nav calibrate --split train --perception oracle --episodes 32 --approach-grid "
+        "0.2,0.3,0.45 --guess-grid 0.6,0.8 --workers 1 (commit 761a4ec, clean, 2026-12-20, 384 "
+        "runs, 1624 s): best mean SPL at approach 0.2, guess start 0.6, verify_score 0.475 "
+        "(SR 0.688 / 0.594, SPL 0.350 / 0.339; verified precision 0.75, verified recall 0.91, "
+        "no successful final guess); SR-optimal at the same pair: verify 0.675 (SR 0.750 / 0.750, "
+        "SPL 0.298 / 0.264, verified precision 0.95). TSLC on the strict exploring-mode truth: "
+        "(2.0, 3, 0) F1 0.337 (P 0.250, R 0.516); paper (2.0, 0, 0) F1 0.163"
     ),
     "learned": (
-        "t2nav calibrate --split train --perception learned --episodes 36 (commit c1a2c0f, "
-        "2026-12-17, 72 runs, 1117 s with 2 workers): verify_score 0.625 maximises the mean "
-        "SR (0.500 / 0.611; 0.725: 0.500 / 0.556; 0.55: 0.444 / 0.556). TSLC alone: (2.0, 3, 3) "
-        "F1 0.546 (P 0.486, R 0.623); (2.0, 1, 6) F1 0.558 (P 0.454, R 0.722); paper "
-        "(2.0, 0, 0): F1 0.306 (P 0.181, R 1.0). The two runs choose different TSLC settings: "
-        "choose_tslc on their pooled counts picks (2.0, 1, 6), F1 0.606 (P 0.548, R 0.676; "
-        "best (3.0, 1, 6) 0.623; paper 0.373), the setting both earlier runs had chosen"
+        "t2nav calibrate --split train --perception learned --episodes 32 --approach-grid 0.2,0.3 "
+        "--guess-grid 0.6,0.8 --workers 1 (commit 761a4ec, clean, 2026-12-20, 256 runs, 1519 s): "
+        "at the pair both perceptions share (approach 0.2, guess start 0.6: the best mean of the "
+        "two perceptions' best SPL, 0.2881 against 0.2879 at guess start 0.8), verify_score 0.525 "
+        "(SR 0.500 / 0.531, SPL 0.227 / 0.236; verified precision 0.61, verified recall 0.82); "
+        "its own best pair was (0.2, 0.8). SR-optimal: approach 0.3, guess 0.6, verify 0.725 "
+        "(SR 0.625 / 0.688, SPL 0.201 / 0.194). TSLC on the strict truth: (2.0, 3, 0) F1 0.375 "
+        "(P 0.270, R 0.612) at (0.2, 0.6); the lenient truth chooses the same"
     ),
 }
 
-#: The train-calibrated verify threshold of each perception (:data:`CALIBRATION_RUNS`).
-VERIFY_SCORES = {"oracle": 0.725, "learned": 0.625}
+#: The train-calibrated verify threshold of each perception (:data:`CALIBRATION_RUNS`: best
+#: mean SPL, not SR; thresholds that keep the verified precision >= 0.9 on train would be
+#: oracle 0.65 and learned 0.775, at which learned's final guesses make 55% of its successes).
+VERIFY_SCORES = {"oracle": 0.475, "learned": 0.525}
 
 #: The agent's TSLC settings: the paper's, the eps-net reduction (design) and the guards set
-#: on train (:data:`CALIBRATION_RUNS`: chosen on the two perceptions' pooled counts).
-AGENT_TSLC = TSLCConfig(reduction="epsnet", min_features=1, exclude_recent_signatures=6)
+#: on train against the strict, exploring-mode loop truth (:data:`CALIBRATION_RUNS`: both
+#: perceptions choose (2.0, 3, 0); benchmark v2's lenient truth had chosen (2.0, 1, 6)).
+AGENT_TSLC = TSLCConfig(reduction="epsnet", min_features=3, exclude_recent_signatures=0)
 
 #: The composed configs of :class:`AgentConfig`: field name -> its config class.
 SECTIONS = {

@@ -31,15 +31,15 @@ class NavigatorConfig:
     frontier_interval_steps: int = 10  # design: re-select the exploration frontier this often
     frontier_min_cells: int = 8  # design: smaller frontier clusters (under 0.4 m) are noise
     # --- approach, verification and stop (t2nav.navigation.verification)
-    approach_score: float = 0.3  # ci: candidates at or above this are approached
+    approach_score: float = 0.2  # train: candidates at or above this are approached
     verify_score: float | None = None  # train: None = VERIFY_SCORES[perception]
     verify_max_turns: int = 3  # design: turns spent centring the candidate before judging
     switch_margin: float = 0.15  # ci: another candidate must lead by this to switch target
     stop_distance_m: float = 0.8  # design: verify / stop within this distance of the object
     approach_budget_steps: int = 150  # design: give up a candidate not reached by then
-    # design (0.8) until chosen on train: after this fraction of max_steps, go back to the best
-    # candidate seen (t2nav calibrate --guess-grid sweeps it; tag train once chosen)
-    final_guess_frac: float = 0.8
+    # train (t2nav calibrate --guess-grid; was 0.8 by design): after this fraction of
+    # max_steps, go back to the best candidate seen
+    final_guess_frac: float = 0.6
     # --- TSLC response (design; t2nav.navigation.loop_responses)
     loop_response: str = "blacklist"  # design: a registered loop response
     blacklist_radius_m: float = 2.0  # design: region around the matched earlier position
