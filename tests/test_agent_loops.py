@@ -3,6 +3,7 @@ blacklists its region and changes the chosen frontier."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 from fakes import room_with_two_openings
 
 from t2nav.agent import AgentConfig, T2NavAgent
+from t2nav.agent.config import AGENT_TSLC
 from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.matching import MatchResult
 from t2nav.memory.beliefs import CandidateBeliefs
@@ -68,11 +70,20 @@ def looping_trajectory(centre=(1.2, 0.0), radius=0.5, per_loop=16, n=56):
 def agent_on_hand_map(name):
     world, eps = two_room_world()
     agent = T2NavAgent(
-        AgentConfig.ablation(name, encoder=EncoderConfig("histogram"), matching=TORCH_FREE),
+        AgentConfig.ablation(
+            name, encoder=EncoderConfig("histogram"), matching=TORCH_FREE, tslc=HAND_MAP_TSLC
+        ),
         world.config,
     )
     agent.reset(world.reset(eps[0]), seed=0)
     return agent
+
+
+#: The guards this hand-made loop was built for (one stored point needed, the last 6
+#: signatures excluded: benchmark v2's train choice). Today's agent needs 3 points in both
+#: diagrams, which this short trajectory's diagrams do not have; the test is about the
+#: response, so it pins the guards it was drawn for.
+HAND_MAP_TSLC = dataclasses.replace(AGENT_TSLC, min_features=1, exclude_recent_signatures=6)
 
 
 @pytest.mark.parametrize("seed", [0])

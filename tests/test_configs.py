@@ -192,17 +192,30 @@ def test_the_fixture_reproduces_the_v2_hashes():
         assert _old_hash(agent, doc["world"]) == doc["hashes"][key], key
 
 
+#: The values benchmark v2's shipped runs used where issue 19's calibration moved them (the
+#: values came from the train calibration of 2026-12-17, see the git history of
+#: t2nav/agent/config.py), and re-identification off.
+V2_BEHAVIOUR = {
+    "matching.reid": "off",
+    "navigator.approach_score": 0.3,
+    "navigator.final_guess_frac": 0.8,
+    "tslc.min_features": 1,
+    "tslc.exclude_recent_signatures": 6,
+}
+
+
 @pytest.mark.parametrize("perception", ["oracle", "learned"])
 @pytest.mark.parametrize("name", ABLATIONS)
 def test_canonical_view_keeps_the_v2_hash_with_the_v2_behaviour(name, perception):
-    """Benchmark v2's runs (the fixture) had no re-identification: with it off, their views
-    and hashes come back exactly; with the new default (dense) the hash differs."""
+    """Benchmark v2's runs (the fixture): with v2's values (:data:`V2_BEHAVIOUR`) their views
+    and hashes come back exactly; with today's defaults the hash differs. (The view keeps
+    ``verify_score = None``, so the per-perception thresholds it resolves to are not hashed.)"""
     doc = _shipped()
     key = f"{perception}/{name}"
     det = DetectorConfig(perception)
     new = AgentConfig.ablation(name, detector=det)
     assert _old_hash(new.canonical_view(), doc["world"]) != doc["hashes"][key]
-    cfg = AgentConfig.ablation(name, detector=det, matching=MatchingConfig(reid="off"))
+    cfg = AgentConfig.ablation(name, detector=det).with_values(V2_BEHAVIOUR)
     view = cfg.canonical_view()
     assert view == doc["agents"][key]
     assert _old_hash(view, doc["world"]) == doc["hashes"][key]

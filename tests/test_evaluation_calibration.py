@@ -158,7 +158,7 @@ def test_calibrate_runs_through_the_runner_and_resumes(tmp_path, capsys):
         "--set",
         "tslc.r_search_m=2.5",
         "--approach-grid",
-        "0.3,0.45",
+        "0.2,0.45",
     ]
     assert calibrate_main(argv) == 0, capsys.readouterr().err
     printed = capsys.readouterr().out
@@ -175,8 +175,8 @@ def test_calibrate_runs_through_the_runner_and_resumes(tmp_path, capsys):
         and "approach_score: 0.45" in other.with_suffix("").with_suffix(".config.yaml").read_text()
     )
     assert doc["variants"] == [
-        {"approach_score": 0.3, "final_guess_frac": 0.8},
-        {"approach_score": 0.45, "final_guess_frac": 0.8},
+        {"approach_score": 0.2, "final_guess_frac": 0.6},
+        {"approach_score": 0.45, "final_guess_frac": 0.6},
     ]
     assert len(doc["verify"]) == 2 * len(C.VERIFY_GRID)
     assert {r["commit"] for r in doc["verify"]} == {str(lines[0]["git_commit"] or "unknown")}
