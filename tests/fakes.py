@@ -336,3 +336,21 @@ def fake_line(**fields):
     if "failure" not in fields and values["success_1m"]:
         values["failure"] = "verified"
     return make_line(**values)
+
+
+def house_lines(cfg, succ, houses, perception="learned"):
+    """Lines of configuration ``cfg``: episode i succeeds when ``succ[i]`` (SPL 0.5), in house
+    ``houses[i]``."""
+    return [
+        fake_line(
+            episode_id=str(i),
+            scene_id=h,
+            split="val",
+            config=cfg,
+            perception=perception,
+            config_hash="h" + cfg,
+            success_1m=bool(s),
+            spl_1m=0.5 * s,
+        )
+        for i, (s, h) in enumerate(zip(succ, houses))
+    ]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fakes import fake_line
+from fakes import house_lines
 from scipy import stats as sps
 
 from t2nav.evaluation.reporting.power import (
@@ -56,26 +56,10 @@ def test_paper_gains_are_table_two_differences():
     assert g[("full", "sr")] == pytest.approx(9.46) and g[("tslc", "spl")] == pytest.approx(0.65)
 
 
-def _lines(cfg, succ, houses):
-    return [
-        fake_line(
-            episode_id=str(i),
-            scene_id=h,
-            split="val",
-            config=cfg,
-            perception="learned",
-            config_hash="h" + cfg,
-            success_1m=bool(s),
-            spl_1m=0.5 * s,
-        )
-        for i, (s, h) in enumerate(zip(succ, houses))
-    ]
-
-
 def test_power_table_on_crafted_runs():
     houses = np.repeat([f"h{i}" for i in range(4)], 5).tolist()
-    base = _lines("baseline", [0] * 20, houses)
-    tslc = _lines("tslc", [1] * 5 + [0] * 10 + [1] * 5, houses)  # +100 in 2 of 4 houses
+    base = house_lines("baseline", [0] * 20, houses)
+    tslc = house_lines("tslc", [1] * 5 + [0] * 10 + [1] * 5, houses)  # +100 in 2 of 4 houses
     rows = power_rows({"baseline": base, "tslc": tslc})
     sr = next(r for r in rows if r["metric"] == "SR@1.0m")
     assert (sr["n"], sr["houses"], sr["delta"]) == (20, 4, pytest.approx(50.0))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fakes import fake_line
+from fakes import house_lines
 
 from t2nav.evaluation.reporting.stats import (
     bootstrap_ci,
@@ -56,26 +56,10 @@ def test_deterministic_and_seeded():
         cluster_bootstrap_ci([1.0, 2.0], ["a", "b"], confidence=1.5)
 
 
-def _lines(cfg, succ, houses):
-    return [
-        fake_line(
-            episode_id=str(i),
-            scene_id=h,
-            split="val",
-            config=cfg,
-            perception="learned",
-            config_hash="h" + cfg,
-            success_1m=bool(s),
-            spl_1m=0.5 * s,
-        )
-        for i, (s, h) in enumerate(zip(succ, houses))
-    ]
-
-
 def test_clustered_difference_keeps_pairs_and_counts_houses():
     houses = ["a"] * 3 + ["b"] * 3 + ["c"] * 2
-    a = _lines("full", [1, 1, 1, 0, 1, 0, 1, 1], houses)
-    b = list(reversed(_lines("baseline", [0, 0, 0, 0, 1, 0, 1, 0], houses)))  # order differs
+    a = house_lines("full", [1, 1, 1, 0, 1, 0, 1, 1], houses)
+    b = list(reversed(house_lines("baseline", [0, 0, 0, 0, 1, 0, 1, 0], houses)))  # order differs
     d = clustered_difference(a, b, "success_1m", n_resamples=2000, seed=0)
     assert (d.n, d.n_houses) == (8, 3)
     assert d.houses.mean == d.episodes.mean == pytest.approx(100.0 * 4 / 8)
