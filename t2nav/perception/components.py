@@ -15,7 +15,7 @@ from t2nav.core.registry import register
 __all__ = ["ID_READERS", "NETWORK_DETECTORS", "NETWORK_ENCODERS", "PERCEPTIONS"]
 
 _DETECTORS = {
-    # masks + labels from the world's id image (an upper bound)
+    # masks + labels from the world's id image (perfect detection; not an upper bound on the agent)
     "oracle": "t2nav.perception.detectors:oracle_detector",
     # the kit's trained network on RGB only (torch)
     "learned": "t2nav.perception.learned.detector:learned_detector",

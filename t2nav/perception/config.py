@@ -29,9 +29,9 @@ LEARNED_WEIGHTS = "perception/learned_lite0.pt"
 class DetectorConfig:
     """The agent's detector (tags as in :class:`t2nav.agent.config.AgentConfig`).
 
-    ``name`` is the perception: ``"oracle"`` = masks + labels from the world's id image (an
-    upper bound), ``"learned"`` = the kit's trained detector on RGB only (no world id is read);
-    any name registered as a ``detector`` (:data:`t2nav.perception.components.PERCEPTIONS`).
+    ``name`` is the perception: ``"oracle"`` = masks + labels from the world's id image
+    (perfect detection), ``"learned"`` = the kit's trained detector on RGB only (no world id is
+    read); any name registered as a ``detector`` (:data:`t2nav.perception.components.PERCEPTIONS`).
 
     Introduced in notebook 04.
     """

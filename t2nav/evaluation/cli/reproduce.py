@@ -6,7 +6,7 @@ off (``full-noguess``).
 Examples::
 
     t2nav reproduce                    # embedded val, learned perception, 5 configurations
-    t2nav reproduce --perception both  # learned, then oracle (the upper bound)
+    t2nav reproduce --perception both  # learned, then oracle (perfect detection)
     t2nav reproduce --fast             # the ci split (CI, a few minutes)
     t2nav reproduce --headroom         # + the component oracles (learned; 6 more runs)
     t2nav reproduce --workers 2 --out results/

@@ -204,7 +204,8 @@ def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
         " differ more than episodes of one house do; 'ep.' is the episode-level interval of"
         " the same Δ, for comparison. Houses = the number of houses the episodes come from.",
         "Perception: learned = the kit's detector on RGB (the world renders no ids); oracle ="
-        " exact masks and labels from the world's id pass (an upper bound).",
+        " exact masks and labels from the world's id pass (perfect detection only: it bounds"
+        " neither recognition nor exploration).",
     ]
     ids = {
         (p, c): frozenset(line_key(ln) for ln in lines)
