@@ -8,6 +8,8 @@ import pytest
 
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.runs.resolved import config_path, hash_of, read_resolved
+from t2nav.perception.backends import backend_of
+from t2nav.perception.components import NETWORK_DETECTORS
 
 pytest.importorskip("yaml")
 
@@ -23,4 +25,7 @@ def test_shipped_result_file_has_its_resolved_yaml(path):
     assert doc["config_hash"] == first["config_hash"]
     assert hash_of(doc) == first["config_hash"], f"{config_path(path)} does not hash to its lines"
     recorded = first["versions"].get("detector_backend", "torch")
-    assert doc["agent"]["detector"]["backend"] == recorded
+    det = doc["agent"]["detector"]
+    # "auto" in the YAML resolves here as it did for the run (ONNX Runtime where installed;
+    # "none" for a detector without a network)
+    assert backend_of(det["name"], det["backend"], NETWORK_DETECTORS) == recorded
