@@ -16,8 +16,8 @@ def _play(final_guess: str, max_steps: int = 120):
     """One toy episode at an unreachable verify threshold: every check is rejected."""
     world, eps = two_room_world(WorldConfig(max_steps=max_steps))
     cfg = AgentConfig.ablation("full", encoder=EncoderConfig("histogram")).with_values(
-        {"navigator.verify_score": float("inf"), "final_guess": final_guess}
-    )
+        {"navigator.verify_score": float("inf"), "final_guess": final_guess, "matching.reid": "off"}
+    )  # re-identification off: the toy world runs without torch (the Python 3.9 core suite)
     agent = T2NavAgent(cfg, world.config)
     out = run_episode(world, eps[0], agent, seed=0)
     return out, agent
