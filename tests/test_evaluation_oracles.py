@@ -145,6 +145,7 @@ def test_recognition_oracle_stops_only_at_the_goal_in_the_toy_world():
     eps = toy_episodes()
     for ep in eps[:2]:
         cfg = AgentConfig.ablation("baseline+rec_oracle", encoder=HIST)
+        cfg = cfg.with_values({"matching.reid": "off"})  # torch-free (Python 3.9 core suite)
         agent = T2NavAgent(cfg, world.config)
         rec = oracle_episode(world, ep, agent)
         assert agent.oracle is not None and agent.oracle.goal_nodes

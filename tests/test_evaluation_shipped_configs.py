@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 
 import pytest
 
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.runs.resolved import config_path, hash_of, read_resolved
-from t2nav.perception.backends import backend_of
+from t2nav.perception.backends import backend_of, exporter_available
 from t2nav.perception.components import NETWORK_DETECTORS
 
 pytest.importorskip("yaml")
@@ -28,4 +29,8 @@ def test_shipped_result_file_has_its_resolved_yaml(path):
     det = doc["agent"]["detector"]
     # "auto" in the YAML resolves here as it did for the run (ONNX Runtime where installed;
     # "none" for a detector without a network)
-    assert backend_of(det["name"], det["backend"], NETWORK_DETECTORS) == recorded
+    here = backend_of(det["name"], det["backend"], NETWORK_DETECTORS)
+    ort = importlib.util.find_spec("onnxruntime") is not None and exporter_available()
+    if det["backend"] == "auto" and recorded == "onnxruntime" and not ort:
+        pytest.skip("the run used ONNX Runtime, which 'auto' cannot pick here (not installed)")
+    assert here == recorded
