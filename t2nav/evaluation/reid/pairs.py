@@ -31,7 +31,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw, wrap_angle
+from t2nav.core.frames import quaternion_to_yaw, wrap_angle
 from t2nav.evaluation.reid.config import KINDS, ReidPairsConfig
 from t2nav.navigation.verification import framing_turn
 from t2nav.worlds.config import WorldConfig
@@ -230,16 +230,7 @@ def render_pair(world, dataset, pair: ReidPair, cfg: ReidPairsConfig | None = No
     """
     cfg = cfg or ReidPairsConfig()
     ig = dataset.goals[pair.goal_key].image_goals[pair.goal_image]
-    h, w = (int(v) for v in ig.image_dimensions)
-    goal_rgb, goal_depth, _ = world.render_view(
-        ig.position,
-        quaternion_to_yaw(ig.rotation),
-        hfov_deg=ig.hfov,
-        size=(h, w),
-        scene_id=pair.scene_id,
-        ids=False,
-        pitch_rad=quaternion_to_pitch(ig.rotation),
-    )
+    goal_rgb, goal_depth, _ = world.render_image_goal(ig, scene_id=pair.scene_id)
     rgb, depth, ids = world.render_agent_view(pair.position, pair.yaw, scene_id=pair.scene_id)
     wc = world.config
     f = int(cfg.hires_factor)

@@ -189,17 +189,30 @@ class MiniHouseWorld(PlanarAgent):
         self.place(episode.start_position, episode.start_yaw)
         self._check_start(episode)
         ig = goal.image_goals[int(episode.goal_image_id)]
+        rgb, depth, ids = self.render_image_goal(ig, ids=self.render_ids)
+        self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
+        return self._observe()
+
+    def render_image_goal(self, ig, scene_id: str | None = None, ids: bool = False):
+        """The goal image of ``ig`` (an ``ImageGoal``): its camera's position, yaw, pitch, HFOV
+        and size, as :meth:`reset` shows it to the agent.
+
+        Returns
+        -------
+        (rgb (h, w, 3) uint8, depth (h, w) float32 m, ids (h, w) int32 or None)
+
+        Introduced in notebook 05.
+        """
         h, w = (int(v) for v in ig.image_dimensions)
-        rgb, depth, ids = self.render_view(
+        return self.render_view(
             ig.position,
             quaternion_to_yaw(ig.rotation),
             hfov_deg=ig.hfov,
             size=(h, w),
-            ids=self.render_ids,
+            scene_id=scene_id,
+            ids=ids,
             pitch_rad=quaternion_to_pitch(ig.rotation),
         )
-        self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
-        return self._observe()
 
     def _check_start(self, episode) -> None:
         """ValueError naming the episode file and episode if the start is off the free map."""
