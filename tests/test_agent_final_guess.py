@@ -50,8 +50,8 @@ def test_the_switch_parses_on_off_and_refuses_other_values():
 
 def test_the_switch_enters_the_hash_only_when_off():
     full, off = AgentConfig.ablation("full"), AgentConfig.ablation("full-noguess")
-    assert "final_guess" not in full.canonical_view()
-    assert off.canonical_view()["final_guess"] == "off"
+    assert "final_guess" not in full.canonical_view(rule=1)
+    assert off.canonical_view(rule=1)["final_guess"] == "off"
     wc = WorldConfig()
     assert config_hash(full, wc) != config_hash(off, wc)
     assert 'final_guess: "off"' in dump_yaml(to_dict(off))

@@ -41,14 +41,14 @@ def test_matching_config_checks_reid_fields():
 
 
 def test_reid_fields_enter_the_config_hash_unless_off():
-    view = AgentConfig().canonical_view()  # the adopted default changes behaviour: hashed
+    view = AgentConfig().canonical_view(rule=1)  # the adopted default changes behaviour: hashed
     m = MatchingConfig()
     assert view["matching.reid"] == m.reid != "off"
     assert (view["matching.w_reid"], view["matching.reid_lo"]) == (m.w_reid, m.reid_lo)
     legacy = AgentConfig(matching=MatchingConfig(reid="off", w_reid=0.0, reid_lo=0.0, reid_hi=1.0))
     off = AgentConfig(matching=MatchingConfig(reid="off"))  # weight and ramp act through reid
-    assert not any("reid" in k for k in off.canonical_view())
-    assert off.canonical_view() == legacy.canonical_view()
+    assert not any("reid" in k for k in off.canonical_view(rule=1))
+    assert off.canonical_view(rule=1) == legacy.canonical_view(rule=1)
 
 
 def test_scorer_off_and_before_goal():

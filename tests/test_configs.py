@@ -209,14 +209,15 @@ V2_BEHAVIOUR = {
 def test_canonical_view_keeps_the_v2_hash_with_the_v2_behaviour(name, perception):
     """Benchmark v2's runs (the fixture): with v2's values (:data:`V2_BEHAVIOUR`) their views
     and hashes come back exactly; with today's defaults the hash differs. (The view keeps
-    ``verify_score = None``, so the per-perception thresholds it resolves to are not hashed.)"""
+    ``verify_score = None``: rule 1 did not hash the per-perception thresholds; rule 2 does,
+    tests/test_agent_hashing.py.)"""
     doc = _shipped()
     key = f"{perception}/{name}"
     det = DetectorConfig(perception)
     new = AgentConfig.ablation(name, detector=det)
-    assert _old_hash(new.canonical_view(), doc["world"]) != doc["hashes"][key]
+    assert _old_hash(new.canonical_view(rule=1), doc["world"]) != doc["hashes"][key]
     cfg = AgentConfig.ablation(name, detector=det).with_values(V2_BEHAVIOUR)
-    view = cfg.canonical_view()
+    view = cfg.canonical_view(rule=1)
     assert view == doc["agents"][key]
     assert _old_hash(view, doc["world"]) == doc["hashes"][key]
 
@@ -246,8 +247,8 @@ ADDED_SWITCHES = {"final_guess": "off"}
 
 @pytest.mark.parametrize("name", sorted(ADDED_SWITCHES))
 def test_an_added_switch_enters_the_view_only_when_set(name):
-    assert name not in AgentConfig().canonical_view()
-    view = AgentConfig().with_values({name: ADDED_SWITCHES[name]}).canonical_view()
+    assert name not in AgentConfig().canonical_view(rule=1)
+    view = AgentConfig().with_values({name: ADDED_SWITCHES[name]}).canonical_view(rule=1)
     assert view[name] == ADDED_SWITCHES[name]
 
 
@@ -256,20 +257,21 @@ ORACLE_FIELDS = ("recognition", "loops", "recognition_iou")
 
 def test_the_oracle_axes_enter_the_view_only_when_set():
     base = AgentConfig.ablation("full")
-    assert not set(ORACLE_FIELDS) & set(base.canonical_view())
-    view = AgentConfig.ablation("full+rec_oracle+loops_oracle").canonical_view()
+    assert not set(ORACLE_FIELDS) & set(base.canonical_view(rule=1))
+    view = AgentConfig.ablation("full+rec_oracle+loops_oracle").canonical_view(rule=1)
     assert (view["recognition"], view["loops"]) == ("oracle", "oracle")
-    assert AgentConfig(recognition_iou=0.7).canonical_view()["recognition_iou"] == 0.7
+    assert AgentConfig(recognition_iou=0.7).canonical_view(rule=1)["recognition_iou"] == 0.7
 
 
 def test_a_new_field_enters_the_view_only_when_it_differs():
-    base = AgentConfig().canonical_view()
+    base = AgentConfig().canonical_view(rule=1)
     assert "navigator.loop_response" not in base
     assert (
-        AgentConfig(navigator=NavigatorConfig(inflate_m=0.18)).canonical_view()["inflate_m"] == 0.18
+        AgentConfig(navigator=NavigatorConfig(inflate_m=0.18)).canonical_view(rule=1)["inflate_m"]
+        == 0.18
     )
     other = dataclasses.replace(AgentConfig(), navigator=NavigatorConfig(loop_response="blacklist"))
-    assert other.canonical_view() == base
+    assert other.canonical_view(rule=1) == base
 
 
 def test_registered_targets_live_in_their_owners_package_and_resolve():

@@ -39,11 +39,13 @@ def test_names_carry_the_axes_and_the_table_ii_configs_keep_their_hashes():
         c = AgentConfig.ablation(name)
         assert c.recognition == "detector"
         assert c.loop_mode() == ("tslc" if c.use_tslc else "off")
-        assert "recognition" not in c.canonical_view() and "loops" not in c.canonical_view()
+        assert "recognition" not in c.canonical_view(rule=1) and "loops" not in c.canonical_view(
+            rule=1
+        )
     full = AgentConfig.ablation("full")
     assert config_hash(AgentConfig.ablation("full", loops="tslc")) == config_hash(full)
     assert config_hash(AgentConfig.ablation("full+loops_oracle")) != config_hash(full)
-    assert AgentConfig.ablation("full+rec_oracle").canonical_view()["recognition"] == "oracle"
+    assert AgentConfig.ablation("full+rec_oracle").canonical_view(rule=1)["recognition"] == "oracle"
     with pytest.raises(ValueError, match="contradicts"):
         AgentConfig(use_tslc=False, loops="tslc")
     with pytest.raises(ValueError, match="recognition"):

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from t2nav.agent.canonical import canonical_view
+from t2nav.agent.hashing import HASH_RULE, view_of
 from t2nav.core.overrides import apply_overrides
 from t2nav.graphs.config import MatchingConfig
 from t2nav.mapping.config import MapConfig
@@ -77,6 +77,11 @@ CALIBRATION_RUNS = {
 #: mean SPL, not SR; thresholds that keep the verified precision >= 0.9 on train would be
 #: oracle 0.65 and learned 0.775, at which learned's final guesses make 55% of its successes).
 VERIFY_SCORES = {"oracle": 0.475, "learned": 0.525}
+
+#: Values chosen when the agent is built, by another field's value: (section, field) -> (the
+#: table, the (section, field) that keys it). :meth:`AgentConfig.resolved` fills each in, so
+#: ``config_hash`` (rule 2, :mod:`t2nav.agent.hashing`) covers the value that runs.
+RESOLUTION_TABLES = {("navigator", "verify_score"): (VERIFY_SCORES, ("detector", "name"))}
 
 #: The agent's TSLC settings: the paper's, the eps-net reduction (design) and the guards set
 #: on train against the strict, exploring-mode loop truth (:data:`CALIBRATION_RUNS`: both
@@ -209,6 +214,16 @@ class AgentConfig:
         """
         return replace(self.navigator, verify_score=self.verify_threshold())
 
+    def resolved(self) -> AgentConfig:
+        """A copy with every value chosen at build time filled in: ``navigator.verify_score``
+        from :data:`VERIFY_SCORES` when None (:data:`RESOLUTION_TABLES`), ``loops`` as
+        :meth:`loop_mode`. The agent behaves the same with either; the resolved YAML beside a
+        result file and ``config_hash`` (rule 2) show these values.
+
+        Introduced in notebook 06.
+        """
+        return replace(self, navigator=self.navigator_config(), loops=self.loop_mode())
+
     def with_values(self, values: Mapping[str, Any]) -> AgentConfig:
         """A copy with ``values`` set: top-level names (``use_term``) or dotted
         ``section.field`` names (``navigator.verify_score``, ``detector.name``).
@@ -225,13 +240,14 @@ class AgentConfig:
         """
         return apply_overrides(self, values)
 
-    def canonical_view(self) -> dict[str, Any]:
-        """The flat canonical dict ``config_hash`` hashes: the shipped configurations hash as
-        they did before the configs were nested (:func:`t2nav.agent.canonical.canonical_view`).
+    def canonical_view(self, rule: int = HASH_RULE) -> dict[str, Any]:
+        """The dict ``config_hash`` hashes under ``rule`` (:func:`t2nav.agent.hashing.view_of`):
+        rule 2, the resolved configuration; rule 1, the flat view of benchmarks v1-v3
+        (:func:`t2nav.agent.canonical.canonical_view`).
 
         Introduced in notebook 06.
         """
-        return canonical_view(self)
+        return view_of(self, rule)
 
     @classmethod
     def ablation(cls, name: str, **overrides) -> AgentConfig:

@@ -14,6 +14,9 @@ it exits 1 listing every problem, 0 when all pass, 2 on unusable input.
 beside each result file of an embedded run folder from the job that reruns it, refusing a file
 whose lines' ``config_hash`` that job does not reproduce (run folders made before the YAML
 existed, e.g. at a re-ship).
+``rehash`` re-hashes the lines of an older schema under the current hash rule after checking
+their old hash against the resolved YAML (:mod:`t2nav.evaluation.runs.rehash`), and rewrites
+the YAML with the values that ran.
 ``list`` prints the run folders under ``--root`` whose lines are of the current schema, one a
 line, and on stderr why the others are left out (CI's ``.ci/provenance.sh`` uses it). Only a
 folder without result files, or one wholly of another schema, is left out; a run it cannot
@@ -33,13 +36,14 @@ from pathlib import Path
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import check_tables
 from t2nav.evaluation.runs.folders import load_perceptions
-from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION
+from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION, config_hash
 from t2nav.evaluation.runs.provenance import (
     Rerunner,
     check_commits,
     check_reruns,
     job_of_lines,
 )
+from t2nav.evaluation.runs.rehash import rehash_run
 from t2nav.evaluation.runs.resolved import write_resolved
 
 
@@ -171,7 +175,9 @@ def check_run(
     if not runs:
         raise ValueError(f"{run_dir}: no <perception>/<config>.jsonl result files")
     out = {"commits": check_commits(runs), "tables": check_tables(run_dir)}
-    out["reruns"] = check_reruns(runs, per_config, seed, workers, rerunner) if rerun else []
+    out["reruns"] = (
+        check_reruns(runs, per_config, seed, workers, rerunner, run_dir) if rerun else []
+    )
     return out
 
 
@@ -195,10 +201,12 @@ def write_configs(run_dir: str | Path) -> tuple[list[Path], list[str]]:
                 problems.append(f"{path}: split {lines[0]['split']!r} is not the embedded dataset")
                 continue
             job = job_of_lines(lines, cfg, perception, split)
-            if job.config_hash != lines[0]["config_hash"]:
+            rule = int(lines[0].get("config_hash_rule", 1))
+            got = config_hash(job.agent_config, job.world_config, rule=rule)
+            if got != lines[0]["config_hash"]:
                 problems.append(
                     f"{path}: field 'config_hash' is {lines[0]['config_hash']!r}, this kit's "
-                    f"{cfg} / {perception} gives {job.config_hash!r}; not written"
+                    f"{cfg} / {perception} gives {got!r} (rule {rule}); not written"
                 )
                 continue
             written.append(write_resolved(path, job))
@@ -217,6 +225,8 @@ def main(argv: list[str]) -> int:
     c.add_argument("--no-rerun", action="store_true", help="commits and tables only")
     cf = sub.add_parser("configs", help="write the resolved <config>.config.yaml files")
     cf.add_argument("--results", required=True, help="run folder (<perception>/<config>.jsonl)")
+    rh = sub.add_parser("rehash", help="re-hash older lines under the current hash rule")
+    rh.add_argument("--results", required=True, help="run folder (<perception>/<config>.jsonl)")
     ls = sub.add_parser("list", help="run folders of the current result schema")
     ls.add_argument("--root", default=str(DATA_DIR / "results"))
     args = p.parse_args(argv)
@@ -233,9 +243,10 @@ def main(argv: list[str]) -> int:
         for run in good:
             print(run)
         return 0
-    if args.command == "configs":
+    if args.command in ("configs", "rehash"):
+        write = write_configs if args.command == "configs" else rehash_run
         try:
-            written, problems = write_configs(args.results)
+            written, problems = write(args.results)
         except ValueError as exc:
             print(f"t2nav provenance: {exc}", file=sys.stderr)
             return 2

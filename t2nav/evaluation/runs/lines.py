@@ -10,9 +10,10 @@ here, each for a reason:
   :func:`deterministic_view` is what tests and CI compare.
 - **Configuration hash.** SHA-256 of the canonical JSON (sorted keys) of the *full*
   ``AgentConfig`` and ``WorldConfig`` dataclasses, first 16 hex digits (a config with a
-  ``canonical_view()`` method is hashed by that view). The run folder holds the same values
-  as YAML (:mod:`t2nav.evaluation.runs.resolved`). A resumed run refuses a
-  file written with another hash instead of mixing two configurations in one table.
+  ``canonical_view(rule)`` method is hashed by that view, :mod:`t2nav.agent.hashing`). The
+  run folder holds the same values as YAML (:mod:`t2nav.evaluation.runs.resolved`). A
+  resumed run refuses a file written with another hash instead of mixing two configurations
+  in one table.
 - **Data hash.** Each line carries a hash of the episode, its goal and (embedded houses) the
   house spec it ran on, so results computed on since-regenerated data are refused on resume
   and caught by the shipped-results test instead of being mixed into a table.
@@ -32,6 +33,10 @@ here, each for a reason:
   explicitly on every line; ``loop_true_events_exploring``, ``loop_events_detected_exploring``,
   ``loop_detections_true_strict`` and ``loop_true_events_by_mode`` are the strict,
   exploring-mode loop truth of :mod:`t2nav.evaluation.metrics.loops`.
+- **Schema 4** adds ``config_hash_rule``: the rule ``config_hash`` was computed by
+  (:mod:`t2nav.agent.hashing`; rule 2 hashes the resolved configuration, per-perception
+  verify threshold included). Benchmark v3's shipped lines were re-hashed to it from their
+  rule-1 hashes, which were checked first (``t2nav provenance rehash``).
 - **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
   (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
 
@@ -48,11 +53,12 @@ import platform
 from pathlib import Path
 from typing import Any
 
+from t2nav.agent.hashing import HASH_RULE
 from t2nav.perception.backends import backend_of
 from t2nav.perception.components import NETWORK_DETECTORS, NETWORK_ENCODERS
 
 #: Version of the line schema; bump when fields change meaning.
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 
 #: Fields of a result line, in the order they are written.
 FIELDS = (
@@ -66,6 +72,7 @@ FIELDS = (
     "recognition",
     "loops",
     "config_hash",
+    "config_hash_rule",
     "seed",
     "success_1m",
     "spl_1m",
@@ -122,38 +129,41 @@ VERSIONED_PACKAGES = (
 )
 
 
-def _canonical(obj: Any) -> Any:
+def _canonical(obj: Any, rule: int = HASH_RULE) -> Any:
     """Turn dataclasses, tuples and numpy scalars into plain JSON types.
 
     A dataclass is ``{"__class__": its class name, field: value, ...}``; one with a
-    ``canonical_view()`` method contributes that method's dict instead of its fields (a config
-    whose fields were regrouped keeps the hash of its earlier, flat form that way).
+    ``canonical_view(rule)`` method contributes that method's dict instead of its fields (the
+    agent configuration: :mod:`t2nav.agent.hashing` says what each rule hashes).
     """
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out = {"__class__": type(obj).__name__}
         view = getattr(obj, "canonical_view", None)
         if callable(view):
-            out.update(_canonical(dict(view())))
+            out.update(_canonical(dict(view(rule)), rule))
             return out
         for f in dataclasses.fields(obj):
-            out[f.name] = _canonical(getattr(obj, f.name))
+            out[f.name] = _canonical(getattr(obj, f.name), rule)
         return out
     if isinstance(obj, dict):
-        return {str(k): _canonical(v) for k, v in obj.items()}
+        return {str(k): _canonical(v, rule) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_canonical(v) for v in obj]
+        return [_canonical(v, rule) for v in obj]
     if hasattr(obj, "item") and callable(obj.item):  # numpy scalar
         return obj.item()
     return obj
 
 
-def config_hash(*configs: Any) -> str:
+def config_hash(*configs: Any, rule: int = HASH_RULE) -> str:
     """Stable hash of one or more configuration dataclasses.
 
     Parameters
     ----------
     *configs : dataclass instances
         Usually ``(agent_config, world_config)``; nested dataclasses are included in full.
+    rule : int
+        What an agent configuration contributes (:data:`t2nav.agent.hashing.HASH_RULES`);
+        other dataclasses hash the same under every rule.
 
     Returns
     -------
@@ -162,7 +172,8 @@ def config_hash(*configs: Any) -> str:
 
     Introduced in notebook 06.
     """
-    text = json.dumps([_canonical(c) for c in configs], sort_keys=True, separators=(",", ":"))
+    canon = [_canonical(c, rule) for c in configs]
+    text = json.dumps(canon, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 
@@ -228,6 +239,7 @@ def make_line(**fields: Any) -> dict[str, Any]:
     Introduced in notebook 06.
     """
     fields.setdefault("schema", SCHEMA_VERSION)
+    fields.setdefault("config_hash_rule", HASH_RULE)
     missing = [f for f in FIELDS if f not in fields]
     extra = [f for f in fields if f not in FIELDS]
     if missing or extra:

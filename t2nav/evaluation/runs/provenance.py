@@ -22,19 +22,23 @@ Introduced in notebook 06.
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from t2nav.core.overrides import apply_overrides, from_dict
 from t2nav.evaluation.runs import datasets
 from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor
 from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.lines import deterministic_view, line_key
+from t2nav.evaluation.runs.resolved import agent_of, config_path, hash_of, read_resolved
 from t2nav.evaluation.runs.runner import evaluate
 from t2nav.perception.backends import BACKENDS
+from t2nav.worlds.config import WorldConfig
 
 #: A rerunner: ``(perception, config, lines, workers) -> rerun lines`` of those episodes.
 Rerunner = Callable[[str, str, list, int], list]
@@ -180,13 +184,25 @@ def job_of_lines(
     split: str,
     episodes_root: str | None = None,
     scenes_dir: str | None = None,
+    resolved: dict | None = None,
 ):
     """The embedded-dataset job that made ``lines``: their configuration, split, seed,
     perception and recorded inference backends (:func:`recorded_backends`).
 
+    With ``resolved`` (the lines' ``<config>.config.yaml``, read), the agent and world
+    configurations are the ones it records (:func:`~t2nav.evaluation.runs.resolved.agent_of`:
+    a field added since takes its earlier behaviour), not today's defaults for ``config``, so
+    lines rerun as they ran after a default has moved; the backends are still the lines'.
+
+    Raises
+    ------
+    ValueError
+        ``resolved`` names another configuration or perception than the lines, or its values
+        do not hash to the lines' ``config_hash`` under their rule.
+
     Introduced in notebook 06.
     """
-    return build_job(
+    job = build_job(
         config,
         "embedded",
         split,
@@ -196,15 +212,34 @@ def job_of_lines(
         perception=perception,
         agent_overrides=recorded_backends(lines),
     )
+    if resolved is None:
+        return job
+    for key, want in (("config", config), ("perception", perception)):
+        if resolved.get(key) != want:
+            raise ValueError(f"resolved configuration: field {key!r} is {resolved.get(key)!r}")
+    rule = int(lines[0].get("config_hash_rule", 1))
+    if hash_of(resolved, rule=rule) != lines[0]["config_hash"]:
+        raise ValueError(
+            f"resolved configuration of {config!r} hashes to {hash_of(resolved, rule=rule)!r} "
+            f"under rule {rule}, the lines' field 'config_hash' is {lines[0]['config_hash']!r}"
+        )
+    agent = apply_overrides(agent_of(resolved), recorded_backends(lines))
+    world = from_dict(WorldConfig(), resolved["world"])
+    return dataclasses.replace(job, agent_config=agent, world_config=world)
 
 
-def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None = None) -> Rerunner:
+def embedded_rerunner(
+    scenes_dir: str | None = None,
+    episodes_root: str | None = None,
+    run_dir: str | Path | None = None,
+) -> Rerunner:
     """The default rerunner: the lines' episodes of the shipped embedded split, rerun now.
 
     The job is rebuilt from the lines (configuration, split, seed, perception, and the
-    inference backends recorded in ``versions``: :func:`recorded_backends`); a changed
-    configuration or episode data is reported as a difference in ``config_hash`` or
-    ``data_hash``.
+    inference backends recorded in ``versions``: :func:`recorded_backends`) and, where
+    ``run_dir`` holds the file's resolved YAML, from the configuration it records
+    (:func:`job_of_lines`); a changed configuration or episode data is reported as a
+    difference in ``config_hash`` or ``data_hash``.
 
     Introduced in notebook 06.
     """
@@ -218,7 +253,11 @@ def embedded_rerunner(scenes_dir: str | None = None, episodes_root: str | None =
         missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
         if missing:
             raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
-        job = job_of_lines(lines, config, perception, split, episodes_root, scenes_dir)
+        doc = None
+        if run_dir is not None:
+            path = config_path(Path(run_dir) / perception / f"{config}.jsonl")
+            doc = read_resolved(path) if path.is_file() else None
+        job = job_of_lines(lines, config, perception, split, episodes_root, scenes_dir, doc)
         with tempfile.TemporaryDirectory() as tmp:
             return evaluate(
                 job,
@@ -240,12 +279,15 @@ def check_reruns(
     seed: int = 0,
     workers: int = 1,
     rerunner: Rerunner | None = None,
+    run_dir: str | Path | None = None,
 ) -> list[str]:
     """Rerun a :func:`stratified_sample` of every perception and configuration; problems.
 
+    The default rerunner reads the resolved YAML files of ``run_dir`` (:func:`embedded_rerunner`).
+
     Introduced in notebook 06.
     """
-    rerunner = rerunner or embedded_rerunner()
+    rerunner = rerunner or embedded_rerunner(run_dir=run_dir)
     problems = []
     for perception, p_runs in runs.items():
         for cfg, keys in stratified_sample(p_runs, per_config, seed).items():

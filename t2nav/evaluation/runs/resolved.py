@@ -3,12 +3,19 @@
 Every result file ``<name>.jsonl`` of a run has ``<name>.config.yaml`` beside it
 (:func:`config_path`; e.g. ``embedded_val/oracle/full.config.yaml``), written by
 :func:`t2nav.evaluation.runs.runner.evaluate` when the run starts: the configuration name,
-perception, split, seed, ``config_hash`` and the full agent and world configurations after
-every default, profile, ablation switch and ``--set`` override (nested as the dataclasses
-nest, :func:`t2nav.core.overrides.to_dict`). The result lines' ``config_hash`` is the hash of
-exactly these values: :func:`hash_of` rebuilds the two dataclasses from the file
-(:func:`t2nav.core.overrides.from_dict`) and hashes them as the runner does
-(:func:`t2nav.evaluation.runs.lines.config_hash`).
+perception, split, seed, ``config_hash``, ``config_hash_rule`` and the full agent and world
+configurations after every default, profile, ablation switch and ``--set`` override, with the
+values chosen at build time resolved (:meth:`t2nav.agent.config.AgentConfig.resolved`: the
+per-perception ``navigator.verify_score`` that ran, not None), nested as the dataclasses nest
+(:func:`t2nav.core.overrides.to_dict`). The result lines' ``config_hash`` is the hash of
+exactly these values under the file's rule: :func:`hash_of` rebuilds the two dataclasses from
+the file (:func:`agent_of`, :func:`t2nav.core.overrides.from_dict`) and hashes them as the
+runner does (:func:`t2nav.evaluation.runs.lines.config_hash`).
+
+A file written before a field existed does not name it; :func:`agent_of` then gives the field
+the value that reproduces the behaviour before it (:data:`t2nav.agent.canonical.BEFORE`, else
+its default, which by that rule changes nothing), so a recorded configuration reruns as it ran
+whatever defaults have changed since (:mod:`t2nav.evaluation.runs.provenance`).
 
 Introduced in notebook 06.
 """
@@ -19,8 +26,10 @@ import os
 from pathlib import Path
 from typing import Any
 
+from t2nav.agent.canonical import BEFORE
 from t2nav.agent.config import AgentConfig
-from t2nav.core.overrides import dump_yaml, from_dict, to_dict
+from t2nav.agent.hashing import HASH_RULE
+from t2nav.core.overrides import apply_overrides, dump_yaml, from_dict, to_dict
 from t2nav.evaluation.runs.lines import config_hash
 from t2nav.worlds.config import WorldConfig
 
@@ -48,9 +57,16 @@ def resolved_config(job) -> dict[str, Any]:
         "split": job.split,
         "seed": int(job.seed),
         "config_hash": job.config_hash,
-        "agent": to_dict(job.agent_config),
+        "config_hash_rule": HASH_RULE,
+        "agent": to_dict(_resolved(job.agent_config)),
         "world": to_dict(job.world_config),
     }
+
+
+def _resolved(agent_config: Any) -> Any:
+    """``agent_config.resolved()`` where the configuration has it (AgentConfig does)."""
+    resolve = getattr(agent_config, "resolved", None)
+    return resolve() if callable(resolve) else agent_config
 
 
 def write_resolved(out_path: str | os.PathLike, job) -> Path:
@@ -87,14 +103,53 @@ def read_resolved(path: str | os.PathLike) -> dict[str, Any]:
     return doc
 
 
-def hash_of(doc: dict[str, Any], agent_default: Any = None, world_default: Any = None) -> str:
-    """``config_hash`` of the agent and world configurations a resolved file holds.
+def agent_of(doc: dict[str, Any], agent_default: Any = None) -> Any:
+    """The agent configuration a resolved file records (``doc["agent"]`` set on
+    ``agent_default``, default ``AgentConfig()``), each field it does not name at its value
+    before that field existed (:data:`~t2nav.agent.canonical.BEFORE`).
 
-    ``agent_default`` / ``world_default`` are the dataclass instances the values are set on
-    (default ``AgentConfig()`` and ``WorldConfig()``).
+    Raises
+    ------
+    ValueError
+        A value its field cannot take, or an unknown field (the message names it).
 
     Introduced in notebook 06.
     """
-    agent = from_dict(agent_default if agent_default is not None else AgentConfig(), doc["agent"])
+    base = agent_default if agent_default is not None else AgentConfig()
+    values = doc.get("agent") or {}
+    older = {
+        f"{section}.{name}": value
+        for (section, name), value in BEFORE.items()
+        if isinstance(values.get(section), dict) and name not in values[section]
+    }
+    return from_dict(apply_overrides(base, older), values)
+
+
+def rule_of(doc: dict[str, Any], source: str = "resolved configuration") -> int:
+    """The hash rule of a resolved file: ``config_hash_rule``, 1 for a file without it.
+
+    Introduced in notebook 06.
+    """
+    rule = doc.get("config_hash_rule", 1)
+    if not isinstance(rule, int) or isinstance(rule, bool):
+        raise ValueError(f"{source}: field 'config_hash_rule' is {rule!r}, not a whole number")
+    return rule
+
+
+def hash_of(
+    doc: dict[str, Any],
+    agent_default: Any = None,
+    world_default: Any = None,
+    rule: int | None = None,
+) -> str:
+    """``config_hash`` of the agent and world configurations a resolved file holds, under
+    ``rule`` (default: the file's own, :func:`rule_of`).
+
+    ``agent_default`` / ``world_default`` are the dataclass instances the values are set on
+    (default ``AgentConfig()`` and ``WorldConfig()``; :func:`agent_of`).
+
+    Introduced in notebook 06.
+    """
+    agent = agent_of(doc, agent_default)
     world = from_dict(world_default if world_default is not None else WorldConfig(), doc["world"])
-    return config_hash(agent, world)
+    return config_hash(agent, world, rule=rule_of(doc) if rule is None else rule)
