@@ -1,9 +1,13 @@
-# Resolved configuration of full+loops_oracle.jsonl (t2nav.evaluation.runs.resolved)
+# Resolved configuration of full+loops_oracle.jsonl (t2nav.evaluation.runs.resolved), re-hashed from rule 1 (t2nav.evaluation.runs.rehash)
 config: "full+loops_oracle"
 perception: "learned"
 split: "embedded/val"
 seed: 0
-config_hash: "72d8f7df529e8332"
+config_hash: "819beb1c7048c5e0"
+config_hash_rule: 2
+rehashed_from:
+  config_hash: "72d8f7df529e8332"
+  config_hash_rule: 1
 agent:
   use_term: true
   use_tslc: true
@@ -41,7 +45,7 @@ agent:
     frontier_interval_steps: 10
     frontier_min_cells: 8
     approach_score: 0.2
-    verify_score: null
+    verify_score: 0.525
     verify_max_turns: 3
     switch_margin: 0.15
     stop_distance_m: 0.8

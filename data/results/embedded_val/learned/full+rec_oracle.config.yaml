@@ -1,9 +1,13 @@
-# Resolved configuration of full+rec_oracle.jsonl (t2nav.evaluation.runs.resolved)
+# Resolved configuration of full+rec_oracle.jsonl (t2nav.evaluation.runs.resolved), re-hashed from rule 1 (t2nav.evaluation.runs.rehash)
 config: "full+rec_oracle"
 perception: "learned"
 split: "embedded/val"
 seed: 0
-config_hash: "e6d6cc059d9f2b78"
+config_hash: "44858b9dc21da01a"
+config_hash_rule: 2
+rehashed_from:
+  config_hash: "e6d6cc059d9f2b78"
+  config_hash_rule: 1
 agent:
   use_term: true
   use_tslc: true
@@ -41,7 +45,7 @@ agent:
     frontier_interval_steps: 10
     frontier_min_cells: 8
     approach_score: 0.2
-    verify_score: null
+    verify_score: 0.525
     verify_max_turns: 3
     switch_margin: 0.15
     stop_distance_m: 0.8
@@ -82,7 +86,7 @@ agent:
     epsnet_growth: 1.25
     prune_with_bounds: true
   recognition: "oracle"
-  loops: null
+  loops: "tslc"
   recognition_iou: 0.5
 world:
   width_px: 160
