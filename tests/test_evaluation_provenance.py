@@ -69,7 +69,9 @@ def test_a_wrong_commit_fails(tmp_path):
     assert len(report["commits"]) == 2
     assert "'git_commit' is 'ffff" in report["commits"][0] and "term.jsonl" in report["commits"][0]
     assert "'tree_clean' is False" in report["commits"][1]
-    assert report["reruns"] == [] and report["tables"] == []  # provenance is not a result
+    assert report["reruns"] == []  # provenance is not a result, but the tables' captions
+    # name their lines' commits and trees: the shipped captions no longer match the lines
+    assert report["tables"] and all("differs from the table" in p for p in report["tables"])
 
 
 @needs_git

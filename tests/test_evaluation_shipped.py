@@ -4,13 +4,17 @@
 ``t2nav reproduce``. When run folders of the current result schema are shipped, each must:
 hold Table II's four configurations and its appendix's (final guesses off) under both
 perceptions on the same episodes, with consistent counts and a failure class on every line; name
-a commit of this repository's history computed from a clean tree; and regenerate
-its tables byte for byte. The heavy check, rerunning a stratified sample line for line, has
-one home: ``.ci/provenance.sh`` (run by ``./test.sh --full`` and CI). Older shipped results
+a commit of this repository's history computed from a clean tree; and regenerate its tables
+byte for byte, each table naming its split, counts, its lines' commit and its interval kind,
+and ``params.json`` the clean commit and the command the tables were written by. The heavy
+check, rerunning a stratified sample line for line, has one home: ``.ci/provenance.sh`` (run
+by ``./test.sh --full`` and CI). Older shipped results
 (schema 1, benchmark v1) are not checked: the tests skip and say so.
 """
 
 from __future__ import annotations
+
+import json
 
 import pytest
 
@@ -18,8 +22,10 @@ from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.cli.provenance import current_runs
 from t2nav.evaluation.metrics.failures import FAILURE_CLASSES, SUCCESSES
 from t2nav.evaluation.reporting.paper_tables import check_tables
+from t2nav.evaluation.reporting.table_format import latex_escape
 from t2nav.evaluation.runs import lines as R
 from t2nav.evaluation.runs.folders import RUN_CONFIGS, load_perceptions
+from t2nav.evaluation.runs.gitinfo import commit_known, is_ancestor
 from t2nav.evaluation.runs.provenance import check_commits
 
 ROOT = DATA_DIR / "results"
@@ -66,3 +72,31 @@ def test_shipped_lines_name_a_clean_commit_and_tables_regenerate(run):
     runs = load_perceptions(run)
     assert check_commits(runs) == []
     assert check_tables(run) == []
+
+
+@pytest.mark.parametrize("run", RUNS, ids=lambda r: r.name)
+def test_shipped_tables_say_where_they_come_from(run):
+    tables = run / "tables"
+    params = json.loads((tables / "params.json").read_text(encoding="utf-8"))
+    commit = params["git_commit"]
+    assert params["tree_clean"] is True, "shipped tables are written from a clean tree"
+    assert commit_known(commit) and is_ancestor(commit), f"params.json: commit {commit!r}"
+    assert params["command"][:2] in (["t2nav", "tables"], ["t2nav", "reproduce"])
+    runs = load_perceptions(run)
+    lines = [ln for p_runs in runs.values() for c in p_runs.values() for ln in c]
+    splits = sorted({ln["split"] for ln in lines})
+    commits = {ln["git_commit"] for ln in lines}
+    names = sorted(p.stem for p in tables.glob("*.md"))
+    assert len(names) >= 10, names
+    for name in names:
+        doc = json.loads((tables / f"{name}.json").read_text(encoding="utf-8"))
+        prov = doc["provenance"]
+        source = (tables / f"{name}.md").read_text(encoding="utf-8").splitlines()[2]
+        assert source == prov["text"] and source.startswith(f"Source: {', '.join(splits)}, ")
+        assert prov["split"] == splits and set(prov["git_commits"]) <= commits
+        assert all(c in source for c in prov["git_commits"])
+        assert f"{prov['episodes']} episodes in {prov['houses']} houses" in source
+        assert latex_escape(prov["text"]) in (tables / f"{name}.tex").read_text(encoding="utf-8")
+        kinds = [i["resamples"] for i in prov["intervals"]]
+        if name in ("table2", "table2_appendix", "headroom", "module_effects"):
+            assert "houses" in kinds, f"{name}: its Δ resamples houses"

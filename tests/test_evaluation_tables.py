@@ -281,7 +281,11 @@ def test_run_folder_layout_by_perception(tmp_path):
     assert "T²-Nav, this kit, learned perception" in t1 and "oracle perception" in t1
     assert "N (learned)" in (tmp_path / "tables" / "table2.md").read_text()
     params = json.loads((tmp_path / "tables" / "params.json").read_text())
-    assert params == {"dataset": "embedded", "n_resamples": 50, "perceptions": None, "seed": 0}
+    assert {k: params[k] for k in ("dataset", "n_resamples", "perceptions", "seed", "command")} == {
+        "dataset": "embedded", "n_resamples": 50, "perceptions": None, "seed": 0, "command": None
+    }  # fmt: skip
+    assert set(params) == {"dataset", "n_resamples", "perceptions", "seed", "command",
+                           "git_commit", "tree_clean"}  # fmt: skip
     # lines of the other perception in a perception's folder are refused
     with RF.ResultWriter(tmp_path / "oracle" / "term.jsonl") as w:
         w.write(_lines("term", [1], [0.5], "learned")[0])
@@ -353,7 +357,7 @@ def test_table_two_appendix_rows_per_perception():
     off = rows[("oracle", "T²-Nav, final guesses off")]
     assert off[2] == "4"
     assert off[3].startswith("25.0 [") and off[5].startswith("-50.0 [")
-    assert off[7:] == ["3", "0", "1"]
+    assert off[9:] == ["3", "0", "1"]
     assert rows[("oracle", "T²-Nav")][5] == "–"
     assert rows[("learned", "T²-Nav, final guesses off")][3] == "not run"
 

@@ -266,7 +266,9 @@ def main(argv: list[str]) -> int:
                     f"({time.perf_counter() - t0:.0f} s)",
                     flush=True,
                 )
-        paths = write_tables(run_dir, run_dir / "tables", args.dataset, args.resamples, 0)
+        command = ["t2nav", "reproduce", *argv]
+        tables = run_dir / "tables"
+        paths = write_tables(run_dir, tables, args.dataset, args.resamples, 0, None, command, prov)
     except ValueError as exc:
         print(f"t2nav reproduce: {exc}", file=sys.stderr)
         return 2

@@ -10,6 +10,10 @@ baseline, term, tslc, full and full-noguess (those present) and writes ``table1`
 ``table2_appendix`` (with a full-noguess run) and ``targets`` as ``.md``, ``.tex`` and
 ``.json``, and ``params.json``.
 ``--perception oracle|learned|both`` (default both: those present) picks the runs.
+``params.json`` also records the commit the tables were generated at, whether the tree was clean
+and this command. Writing into ``data/`` (shipping tables) is refused from a dirty tree or
+outside git, as ``t2nav reproduce`` refuses to ship lines (changes under ``--results`` and
+``--out`` do not count).
 
 Introduced in notebook 06.
 """
@@ -22,7 +26,35 @@ from pathlib import Path
 
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import write_tables
+from t2nav.evaluation.runs.gitinfo import RunProvenance, run_provenance
 from t2nav.perception.components import PERCEPTIONS
+
+
+def shipping_state(results: Path, out: Path) -> RunProvenance:
+    """The code state to record for tables written to ``out``; refused when shipping unclean.
+
+    Raises
+    ------
+    ValueError
+        ``out`` lies inside ``data/`` and the tree is dirty (outside ``results`` and ``out``)
+        or not a git checkout.
+
+    Introduced in notebook 06.
+    """
+    state = run_provenance([results, out])
+    try:
+        out.resolve().relative_to(Path(DATA_DIR).resolve())
+    except ValueError:
+        return state  # not shipping: params.json says what the tree was
+    if state.git_commit is None or state.tree_clean is None:
+        raise ValueError(f"refusing to write into {out}: not a git checkout, no commit to record")
+    if not state.tree_clean:
+        shown = ", ".join(state.dirty[:5])
+        raise ValueError(
+            f"refusing to write into {out} from a dirty tree (uncommitted: {shown});"
+            " commit first, or pass --out results/tables"
+        )
+    return state
 
 
 def main(argv: list[str]) -> int:
@@ -48,7 +80,11 @@ def main(argv: list[str]) -> int:
     out = Path(args.out) if args.out else Path(args.results) / "tables"
     try:
         chosen = None if args.perception == "both" else [args.perception]
-        paths = write_tables(args.results, out, args.dataset, args.resamples, args.seed, chosen)
+        state = shipping_state(Path(args.results), out)
+        command = ["t2nav", "tables", *argv]
+        paths = write_tables(
+            args.results, out, args.dataset, args.resamples, args.seed, chosen, command, state
+        )
     except ValueError as exc:
         print(f"t2nav tables: {exc}", file=sys.stderr)
         return 2

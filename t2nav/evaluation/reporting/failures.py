@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from t2nav.evaluation.metrics.failures import FAILURE_CLASSES, SUCCESSES
+from t2nav.evaluation.reporting.provenance_caption import provenance_of
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import CONFIGS, by_perception
 from t2nav.evaluation.runs.lines import line_key
@@ -107,9 +108,9 @@ def failures_table(runs: dict) -> Table:
         " reads); targeted: a target node within 0.5 m of the goal's footprint.",
     ]
     align = "ll" + "r" * (len(cols) - 2)
-    return Table(
-        cols, rows, "Why episodes fail: class counts (% of N)", notes, align=align, wide=True
-    )
+    caption = "Why episodes fail: class counts (% of N)"
+    prov = provenance_of(runs, CONFIGS)
+    return Table(cols, rows, caption, notes, align=align, wide=True, provenance=prov)
 
 
 def transitions(base_lines, other_lines) -> Counter:
@@ -173,7 +174,8 @@ def transitions_table(runs: dict) -> Table:
     if summary:
         notes.append("; ".join(summary) + ".")
     caption = "Which failures each module fixes and creates (baseline class -> with module)"
-    return Table(cols, rows, caption, notes, align="llllcr")
+    prov = provenance_of(runs, ("baseline", *(cfg for _, cfg in TRANSITIONS)))
+    return Table(cols, rows, caption, notes, align="llllcr", provenance=prov)
 
 
 def plot_failure_breakdown(runs: dict, perception: str | None = None, ax=None):

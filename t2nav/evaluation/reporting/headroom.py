@@ -5,8 +5,9 @@ as they are and with each component oracle alone and both together
 (:data:`HEADROOM_CONFIGS`, named by their axes: ``full+rec_oracle``, ``baseline+loops_oracle``,
 ``full+rec_oracle+loops_oracle``, ...; :mod:`t2nav.agent.oracles`). :func:`headroom_table`
 lists, per configuration, its axes (recognition, loops), N, SR and SPL at 1.0 m with 95%
-bootstrap intervals, the paired ΔSR and ΔSPL to the same ablation without oracles, and, for
-lines that carry a ``failure`` class, the failure breakdown.
+bootstrap intervals over episodes, the paired ΔSR and ΔSPL to the same ablation without oracles
+with intervals that resample houses, as Table II's (the episode-level one beside them), and,
+for lines that carry a ``failure`` class, the failure breakdown.
 
 How to read it: ``+rec_oracle`` minus the plain run is what recognition (telling the goal
 from look-alikes, verifying it) costs; what stays missing under ``+rec_oracle+loops_oracle``
@@ -24,7 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from t2nav.agent.config import config_name, parse_config_name
-from t2nav.evaluation.reporting.stats import paired_difference, summarize
+from t2nav.evaluation.reporting.provenance_caption import bootstrap_intervals, provenance_of
+from t2nav.evaluation.reporting.stats import clustered_difference, summarize
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import load_runs
 
@@ -95,7 +97,8 @@ def headroom_table(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
 
     Introduced in notebook 06.
     """
-    cols = ["Configuration", "Recognition", "Loops", "N", "SR", "SPL", "ΔSR", "ΔSPL", "Failures"]
+    cols = ["Configuration", "Recognition", "Loops", "N", "SR", "SPL"]
+    cols += ["ΔSR", "ΔSR ep.", "ΔSPL", "ΔSPL ep.", "Failures"]
     rows = []
     kw = {"n_resamples": n_resamples, "seed": seed}
     for cfg in HEADROOM_CONFIGS:
@@ -113,33 +116,27 @@ def headroom_table(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
             )
         s = summarize(lines, **kw)
         base = runs.get(ablation) if cfg != ablation else None
-        dsr = dspl = "–"
+        deltas = ["–"] * 4
         if base:
-            dsr = paired_difference(lines, base, "success_1m", **kw).signed()
-            dspl = paired_difference(lines, base, "spl_1m", **kw).signed()
-        rows.append(
-            [
-                cfg,
-                rec,
-                loops,
-                str(s.n),
-                s["success_1m"].fmt(1),
-                s["spl_1m"].fmt(1),
-                dsr,
-                dspl,
-                failure_breakdown(lines),
-            ]
-        )
+            deltas = []
+            for field in ("success_1m", "spl_1m"):
+                d = clustered_difference(lines, base, field, 0.95, n_resamples, seed)
+                deltas += [d.houses.signed(), d.episodes.interval()]
+        row = [cfg, rec, loops, str(s.n), s["success_1m"].fmt(1), s["spl_1m"].fmt(1)]
+        rows.append(row + deltas + [failure_breakdown(lines)])
     notes = [
         "Learned perception throughout. recognition oracle: the matcher and the verifier are"
         " told which detection is the goal (the world's goal-instance mask matched to the"
         " detections by IoU >= 0.5; no id reaches any other part of the agent). loops oracle:"
         " TSLC's response (the blacklist) receives the ground-truth revisit events as they"
         " happen, in exploring mode only, instead of the detector's output.",
-        "SR / SPL at 1.0 m in percent with 95% percentile-bootstrap intervals"
+        "SR / SPL at 1.0 m in percent with 95% percentile-bootstrap intervals over episodes"
         f" ({n_resamples} resamples, seed {seed}); Δ is the paired difference to the same"
-        " ablation without oracles, on the same episodes. Failures: the lines' failure"
-        " classes (– when the lines carry none).",
+        " ablation without oracles, on the same episodes. Δ's interval resamples houses"
+        " (scene_id), keeping each house's episodes and their pairing, as Table II's; 'ep.' is"
+        " the episode-level interval of the same Δ. Failures: the lines' failure classes (–"
+        " when the lines carry none).",
     ]
     caption = "Headroom: component oracles under learned perception (%)"
-    return Table(cols, rows, caption, notes, align="lllrrrrrl", wide=True)
+    prov = provenance_of(runs, HEADROOM_CONFIGS, bootstrap_intervals(n_resamples, seed))
+    return Table(cols, rows, caption, notes, align="lllrrrrrrrl", wide=True, provenance=prov)

@@ -20,10 +20,11 @@ Introduced in notebook 06.
 
 from __future__ import annotations
 
+from t2nav.evaluation.reporting.provenance_caption import bootstrap_intervals, provenance_of
 from t2nav.evaluation.reporting.stats import clustered_difference
 from t2nav.evaluation.reporting.stops_loops import loop_scores
 from t2nav.evaluation.reporting.table_format import Table
-from t2nav.evaluation.runs.folders import by_perception
+from t2nav.evaluation.runs.folders import RUN_CONFIGS, by_perception
 from t2nav.evaluation.runs.lines import line_key
 
 #: (module, with it, without it): the paired comparisons that isolate each module.
@@ -107,6 +108,7 @@ def module_effects(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
                 )
     if pr:
         notes.append("TSLC's loop detections against the true loops: " + "; ".join(pr) + ".")
-    return Table(
-        cols, rows, "Where TeRM and TSLC help or hurt (kit runs only)", notes, align="llllrrrrrr"
-    )
+    configs = sorted({c for _, a, b in MODULE_PAIRS for c in (a, b)}, key=RUN_CONFIGS.index)
+    prov = provenance_of(runs, configs, bootstrap_intervals(n_resamples, seed, means=None))
+    caption = "Where TeRM and TSLC help or hurt (kit runs only)"
+    return Table(cols, rows, caption, notes, align="llllrrrrrr", provenance=prov)

@@ -21,8 +21,12 @@
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
-left out, never filled in. :func:`write_tables` also writes ``params.json`` (dataset,
-resamples, seed), from which ``t2nav provenance check`` regenerates the tables byte for byte.
+left out, never filled in. Every table's caption names its split, episode and house counts,
+the commit of its lines and its interval kind
+(:mod:`t2nav.evaluation.reporting.provenance_caption`), all read from the lines.
+:func:`write_tables` also writes ``params.json``: the arguments (dataset, resamples, seed,
+perceptions), from which ``t2nav provenance check`` regenerates the tables byte for byte, and
+the commit the tables were generated at, whether its tree was clean and the command.
 
 Introduced in notebook 06.
 """
@@ -52,11 +56,13 @@ from t2nav.evaluation.reporting.headroom import (
 )
 from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.power import power_table
+from t2nav.evaluation.reporting.provenance_caption import bootstrap_intervals, provenance_of
 from t2nav.evaluation.reporting.stats import clustered_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.reporting.targets import targets
 from t2nav.evaluation.runs.folders import CONFIGS, by_perception, load_perceptions, load_runs
+from t2nav.evaluation.runs.gitinfo import RunProvenance, run_provenance
 from t2nav.evaluation.runs.lines import line_key
 
 __all__ = ["CONFIGS", "load_runs", "module_effects", "table_one", "table_two", "write_tables"]
@@ -155,7 +161,9 @@ def table_one(
         " ids); they are not comparable number for number with the HM3D rows above.",
     ]
     caption = "Table I: instance-image navigation (SR / SPL, %)"
-    return Table(cols, rows, caption, notes, midrules, align="lccrrrrrrrrcl", wide=True)
+    intervals = bootstrap_intervals(n_resamples, seed, means="kit rows' SR / SPL", delta=None)
+    prov = provenance_of(runs, ("baseline", "full"), intervals)
+    return Table(cols, rows, caption, notes, midrules, "lccrrrrrrrrcl", True, prov)
 
 
 def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
@@ -215,7 +223,8 @@ def table_two(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Table:
     if len(set(ids.values())) > 1:
         notes.append("Warning: the kit's runs were not all made on the same episodes.")
     caption = "Table II: ablation of TeRM and TSLC under learned and oracle perception (%)"
-    return Table(cols, rows, caption, notes, [3], wide=True)
+    prov = provenance_of(runs, CONFIGS, bootstrap_intervals(n_resamples, seed))
+    return Table(cols, rows, caption, notes, [3], wide=True, provenance=prov)
 
 
 def write_tables(
@@ -225,6 +234,8 @@ def write_tables(
     n_resamples: int = 10_000,
     seed: int = 0,
     perceptions: Sequence[str] | None = None,
+    command: Sequence[str] | None = None,
+    generated_at: RunProvenance | None = None,
 ) -> list[Path]:
     """Write Table I, Table II, ``stops_loops``, ``failures``, ``module_effects``,
     ``failure_transitions``, ``power``, ``table2_appendix`` (when a ``full-noguess`` run is
@@ -233,8 +244,12 @@ def write_tables(
     to ``out_dir``.
 
     Each table as ``.md``, ``.tex`` and ``.json``, plus :data:`PARAMS_FILE` (the arguments,
-    for regeneration). ``results_dir`` is a run folder (:func:`load_perceptions`);
-    ``perceptions`` keeps only those (default: all present).
+    for regeneration, and ``git_commit``, ``tree_clean``, ``command``). ``results_dir`` is a
+    run folder (:func:`load_perceptions`); ``perceptions`` keeps only those (default: all
+    present). ``command``: the command line that asked for the tables (``["t2nav", "tables",
+    ...]``; None from Python). ``generated_at``: the code state to record (default: the
+    repository now, changes under ``results_dir`` and ``out_dir`` not counted, as for a run's
+    lines).
 
     Raises
     ------
@@ -281,11 +296,16 @@ def write_tables(
             path = out_dir / f"{name}.{ext}"
             path.write_text(text, encoding="utf-8")
             written.append(path)
+    if generated_at is None:
+        generated_at = run_provenance([results_dir, out_dir])
     params = {
         "dataset": dataset,
         "n_resamples": int(n_resamples),
         "seed": int(seed),
         "perceptions": None if perceptions is None else list(perceptions),
+        "git_commit": generated_at.git_commit,
+        "tree_clean": generated_at.tree_clean,
+        "command": None if command is None else [str(a) for a in command],
     }
     path = out_dir / PARAMS_FILE
     path.write_text(json.dumps(params, sort_keys=True) + "\n", encoding="utf-8")
@@ -296,6 +316,9 @@ def write_tables(
 def check_tables(run_dir: str | Path) -> list[str]:
     """Problems where ``<run_dir>/tables`` does not regenerate byte for byte.
 
+    The tables are regenerated from the lines with the arguments of their ``params.json``,
+    whose record of when they were generated (commit, tree, command) is carried over.
+
     Introduced in notebook 06.
     """
     shipped = Path(run_dir) / "tables"
@@ -303,6 +326,10 @@ def check_tables(run_dir: str | Path) -> list[str]:
     if not params_path.is_file():
         return [f"{params_path}: missing (the tables' arguments), cannot regenerate"]
     params: dict[str, Any] = json.loads(params_path.read_text(encoding="utf-8"))
+    absent = [k for k in ("git_commit", "tree_clean", "command") if k not in params]
+    if absent:
+        said = ", ".join(absent)
+        return [f"{params_path}: no {said} (where the tables come from): rerun t2nav tables"]
     with tempfile.TemporaryDirectory() as tmp:
         write_tables(
             run_dir,
@@ -311,6 +338,8 @@ def check_tables(run_dir: str | Path) -> list[str]:
             params["n_resamples"],
             params["seed"],
             params.get("perceptions"),
+            params["command"],
+            RunProvenance(params["git_commit"], params["tree_clean"]),
         )
         fresh = {p.name: p.read_bytes() for p in Path(tmp).iterdir()}
     old = {p.name: p.read_bytes() for p in shipped.iterdir() if p.is_file()}

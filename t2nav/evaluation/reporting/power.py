@@ -29,6 +29,7 @@ import numpy as np
 from scipy import stats as sps
 
 from t2nav.evaluation.reporting.cited import TABLE2_PAPER
+from t2nav.evaluation.reporting.provenance_caption import provenance_of
 from t2nav.evaluation.reporting.stats import cluster_totals, paired_values
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import by_perception
@@ -214,4 +215,5 @@ def power_table(runs: dict) -> Table:
         notes,
         align="lll" + "r" * 10,
         wide=True,
+        provenance=provenance_of(runs, ("baseline", *COMPARISONS)),
     )

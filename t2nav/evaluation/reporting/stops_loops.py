@@ -25,6 +25,7 @@ from typing import Any
 
 from t2nav.agent.config import APPENDIX
 from t2nav.core.record import STOP_KINDS
+from t2nav.evaluation.reporting.provenance_caption import provenance_of
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import RUN_CONFIGS, by_perception
 
@@ -233,4 +234,5 @@ def stops_and_loops(runs: dict) -> Table:
         notes,
         align="llrrrrrrrrrrrrrrrrr",
         wide=True,
+        provenance=provenance_of(runs, RUN_CONFIGS),
     )

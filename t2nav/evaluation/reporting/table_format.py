@@ -1,5 +1,9 @@
 """A small table with a caption and notes, written as GitHub Markdown, LaTeX booktabs or JSON.
 
+A table computed from result lines also carries their provenance
+(:mod:`t2nav.evaluation.reporting.provenance_caption`): under the caption in Markdown, in the
+caption in LaTeX, as ``provenance`` in JSON.
+
 Introduced in notebook 06.
 """
 
@@ -7,6 +11,8 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+
+from t2nav.evaluation.reporting.provenance_caption import Provenance
 
 _LATEX_SUBS = (
     ("\\", r"\textbackslash{}"),
@@ -46,6 +52,7 @@ class Table:
     midrules : row indices before which a rule is drawn
     align : one of "l", "c", "r" per column (default: first left, others right)
     wide : bool, LaTeX ``table*`` (spans both columns of a two-column paper)
+    provenance : :class:`Provenance` of the lines the table comes from, or None
 
     Introduced in notebook 06.
     """
@@ -57,6 +64,7 @@ class Table:
     midrules: list[int] = field(default_factory=list)
     align: str = ""
     wide: bool = False
+    provenance: Provenance | None = None
 
     def __post_init__(self) -> None:
         if not self.align:
@@ -70,6 +78,8 @@ class Table:
     def to_markdown(self) -> str:
         """GitHub-flavoured Markdown: caption in bold, the table, then the notes."""
         out = [f"**{self.caption}**", ""]
+        if self.provenance is not None:
+            out += [self.provenance.text(), ""]
         out.append("| " + " | ".join(self.columns) + " |")
         marks = {"l": ":---", "c": ":---:", "r": "---:"}
         out.append("|" + "|".join(marks[a] for a in self.align) + "|")
@@ -82,8 +92,10 @@ class Table:
 
     def to_json(self) -> str:
         """The table's content as indented JSON (caption, columns, rows, notes), one file."""
-        doc = {
-            "caption": self.caption,
+        doc: dict = {"caption": self.caption}
+        if self.provenance is not None:
+            doc["provenance"] = self.provenance.to_dict()
+        doc |= {
             "columns": self.columns,
             "rows": self.rows,
             "notes": self.notes,
@@ -104,7 +116,8 @@ class Table:
             out.append(" & ".join(latex_escape(c) for c in row) + r" \\")
         out.append(r"\bottomrule")
         out.append(r"\end{tabular}")
-        caption = " ".join(latex_escape(t.rstrip(".") + ".") for t in [self.caption, *self.notes])
+        said = [self.caption] + ([self.provenance.text()] if self.provenance else []) + self.notes
+        caption = " ".join(latex_escape(t.rstrip(".") + ".") for t in said)
         out.append(rf"\caption{{{caption}}}")
         out.append(rf"\end{{{env}}}")
         return "\n".join(out) + "\n"

@@ -1,6 +1,8 @@
 """The targets of the stops (issue 19), checked on a run's lines: met or not, with the numbers.
 
-Measured on train (where thresholds may be tuned), reported on val (where they may not):
+The targets were set on train (where thresholds may be tuned); this module checks them on
+whatever run it is given and its table names that run's split (the shipped one: val, where
+nothing may be tuned):
 
 - **verified share**: verified stops make >= 70% of the successes (1.0 m), per perception and
   configuration;
@@ -17,6 +19,7 @@ Introduced in notebook 06.
 
 from __future__ import annotations
 
+from t2nav.evaluation.reporting.provenance_caption import provenance_of
 from t2nav.evaluation.reporting.stops_loops import stop_scores
 from t2nav.evaluation.reporting.table_format import Table
 from t2nav.evaluation.runs.folders import CONFIGS, by_perception
@@ -80,6 +83,14 @@ def target_rows(runs: dict) -> list[dict]:
     return out
 
 
+def _splits(runs: dict) -> str:
+    said = set()
+    for p_runs in by_perception(runs).values():
+        for cfg in CONFIGS:
+            said |= {str(ln.get("split", "?")) for ln in p_runs.get(cfg, ())}
+    return ", ".join(sorted(said)) or "no split"
+
+
 def targets(runs: dict) -> Table:
     """The target checks of ``runs`` as a table (:func:`target_rows`).
 
@@ -95,7 +106,10 @@ def targets(runs: dict) -> Table:
         "Successes within 1.0 m. Verified stops / successes = successful verified stops /"
         " all successes; verified precision = successful verified stops / verified stops;"
         " oracle >= learned compares SR and SPL (percent) of the same configuration.",
-        "Targets are measured on train, where thresholds may be tuned, and only reported on"
-        " val. A target with a zero denominator is not met.",
+        f"Values measured on {_splits(runs)}, the split of these lines. Thresholds are"
+        " calibrated on train only (issue 19); on val the targets are reported, never tuned"
+        " toward. A target with a zero denominator is not met.",
     ]
-    return Table(cols, rows, "Targets of the stops", notes, align="llllll")
+    caption = "Targets of the stops"
+    prov = provenance_of(runs, CONFIGS)
+    return Table(cols, rows, caption, notes, align="llllll", provenance=prov)
