@@ -34,3 +34,25 @@ def test_shipped_result_file_has_its_resolved_yaml(path):
     if det["backend"] == "auto" and recorded == "onnxruntime" and not ort:
         pytest.skip("the run used ONNX Runtime, which 'auto' cannot pick here (not installed)")
     assert here == recorded
+
+
+@pytest.mark.skipif(not SHIPPED, reason="no shipped result files in data/results")
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: "/".join(p.parts[-3:]))
+def test_shipped_yaml_shows_the_values_that_ran(path):
+    """Rule 2: the YAML names the verify threshold that ran (not None), the rule of its
+    lines, and the rule-1 hash the lines were re-hashed from."""
+    from t2nav.agent.config import VERIFY_SCORES
+    from t2nav.agent.hashing import HASH_RULE
+
+    doc = read_resolved(config_path(path))
+    with path.open(encoding="utf-8") as fh:
+        lines = [json.loads(raw) for raw in fh if raw.strip()]
+    assert {ln["config_hash_rule"] for ln in lines} == {doc["config_hash_rule"]} == {HASH_RULE}
+    verify = doc["agent"]["navigator"]["verify_score"]
+    assert verify == VERIFY_SCORES[doc["perception"]], (path, verify)
+    old = dict(doc, config_hash_rule=1)
+    for key in ("config_hash_rule", "config_hash"):
+        old.pop(key)
+    old["agent"] = {**doc["agent"], "navigator": {**doc["agent"]["navigator"]}}
+    old["agent"]["navigator"]["verify_score"] = None
+    assert hash_of(old, rule=1) == doc["rehashed_from"]["config_hash"]
