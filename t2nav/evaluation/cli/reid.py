@@ -4,8 +4,10 @@
 the split's episodes as they are (:mod:`t2nav.evaluation.reid.pairs`), scores every
 candidate (:mod:`t2nav.evaluation.reid.measure`) and writes the per-pair rows and the report
 (JSON), with the report's Markdown table beside it (``.md``); ``t2nav reid report <file>``
-summarises a written file again. Never run on ``val``: the choice of a score is made on
-train.
+summarises a written file again; ``t2nav reid cv --pairs data/reid/train_pairs.json --folds 5
+--out data/reid/blend_cv.json`` cross-validates the blend's weight and ramp by house and adopts
+one (:mod:`t2nav.evaluation.reid.cv`), with a Markdown page beside it. Never run on
+``val``: the choice of a score is made on train.
 
 Introduced in notebook 04.
 """
@@ -20,6 +22,8 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 from t2nav.evaluation.reid.config import ReidPairsConfig
+from t2nav.evaluation.reid.cv import cross_validate
+from t2nav.evaluation.reid.cv_report import cv_markdown
 from t2nav.evaluation.reid.measure import score_pairs
 from t2nav.evaluation.reid.pairs import build_pairs
 from t2nav.evaluation.reid.report import markdown, summarise
@@ -48,6 +52,11 @@ def _parser() -> argparse.ArgumentParser:
     d = sub.add_parser("sweep-dense", help="the dense matcher's settings swept on a measure file")
     d.add_argument("path", type=Path, help="a 't2nav reid measure' JSON (its pairs)")
     d.add_argument("--out", type=Path, required=True, help="sweep JSON")
+    c = sub.add_parser("cv", help="house-grouped cross-validation of the blend; adopts a value")
+    c.add_argument("--pairs", type=Path, required=True, help="a 't2nav reid measure' JSON")
+    c.add_argument("--folds", type=int, default=5, help="folds over the houses (default 5)")
+    c.add_argument("--candidate", default="dense", help="the blended score (default dense)")
+    c.add_argument("--out", type=Path, required=True, help="CV JSON (a .md goes beside it)")
     return p
 
 
@@ -89,6 +98,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "measure":
         return _measure(args)
+    if args.command == "cv":
+        return _cv(args)
     doc = json.loads(args.path.read_text())
     if args.command == "sweep-dense":
         return _sweep(args, doc)
@@ -113,6 +124,32 @@ def _sweep(args, doc: dict) -> int:
     args.out.write_text(json.dumps({"meta": meta, "grid": DENSE_GRID, "rows": rows}, indent=1))
     for r in rows[:10]:
         print(r)
+    return 0
+
+
+def _cv(args) -> int:
+    doc = json.loads(args.pairs.read_text())
+    pmeta = doc["report"].get("meta", {})
+    if pmeta.get("split") != "train":
+        print(f"t2nav reid cv: {args.pairs} is split {pmeta.get('split')!r}, not train",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    prov = run_provenance(exclude=[args.out.parent])
+    cv = cross_validate(doc["pairs"], args.candidate, args.folds)
+    meta = {
+        "split": "train",
+        "pairs": args.pairs.as_posix(),
+        "pairs_commit": pmeta.get("commit"),
+        "commit": prov.git_commit,
+        "tree_clean": prov.tree_clean,
+        "command": f"t2nav reid cv --pairs {args.pairs.as_posix()} --folds {args.folds} "
+        f"--candidate {args.candidate} --out {args.out.as_posix()}",
+    }
+    out = {"meta": meta, "cv": cv}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(out, indent=1) + "\n")
+    args.out.with_suffix(".md").write_text(cv_markdown(out))
+    print(cv_markdown(out))
     return 0
 
 

@@ -19,7 +19,14 @@ import numpy as np
 
 from t2nav.evaluation.reid.roc import auc
 
-__all__ = ["blend_scores", "fit_blend"]
+__all__ = [
+    "blend_arrays",
+    "blend_aucs",
+    "blend_scores",
+    "fit_blend",
+    "objective",
+    "search_blend",
+]
 
 
 def blend_scores(base, reid, w: float, lo: float, hi: float) -> np.ndarray:
@@ -28,11 +35,21 @@ def blend_scores(base, reid, w: float, lo: float, hi: float) -> np.ndarray:
     return (1.0 - w) * np.asarray(base, float) + w * r
 
 
-def _aucs(rows, name, w, lo, hi) -> dict:
-    base = np.array([r["scores"]["baseline"] for r in rows])
-    reid = np.array([r["scores"][name] for r in rows])
-    s = blend_scores(base, reid, w, lo, hi)
+def blend_arrays(rows, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(baseline, candidate ``name``, kind) of ``rows``, each (n,). Introduced in notebook 04."""
+    base = np.array([r["scores"]["baseline"] for r in rows], float)
+    reid = np.array([r["scores"][name] for r in rows], float)
     kind = np.array([r["kind"] for r in rows])
+    return base, reid, kind
+
+
+def blend_aucs(arrays, w: float, lo: float, hi: float) -> dict:
+    """AUC of the blend, goal against ``twin`` and against ``other`` (NaN without negatives).
+
+    ``arrays`` is :func:`blend_arrays`' triple. Introduced in notebook 04.
+    """
+    base, reid, kind = arrays
+    s = blend_scores(base, reid, w, lo, hi)
     out = {}
     for against in ("twin", "other"):
         pos, neg = s[kind == "true"], s[kind == against]
@@ -40,16 +57,34 @@ def _aucs(rows, name, w, lo, hi) -> dict:
     return out
 
 
-def _search(rows, name) -> tuple[float, float, float, dict]:
-    vals = np.array([r["scores"][name] for r in rows], float)
-    qs = np.unique(np.percentile(vals, np.arange(5, 100, 5)))
-    a0 = _aucs(rows, name, 0.0, 0.0, 1.0)
-    best = (float(np.nanmean([a0["twin"], a0["other"]])), 0.0, 0.0, 1.0, a0)
+def objective(a: dict) -> float:
+    """The fit's criterion: the mean of the twin and other AUCs (NaN ignored).
+
+    Introduced in notebook 04.
+    """
+    vals = [a["twin"], a["other"]]
+    return float("nan") if all(np.isnan(vals)) else float(np.nanmean(vals))
+
+
+def _aucs(rows, name, w, lo, hi) -> dict:
+    return blend_aucs(blend_arrays(rows, name), w, lo, hi)
+
+
+def search_blend(rows, name: str) -> tuple[float, float, float, dict]:
+    """The grid's best ``(w_reid, reid_lo, reid_hi, aucs)`` on ``rows`` (see the module).
+
+    Ties keep the first: the lowest weight, then the lowest ``reid_lo``, then ``reid_hi``.
+    Introduced in notebook 04.
+    """
+    arrays = blend_arrays(rows, name)
+    qs = np.unique(np.percentile(arrays[1], np.arange(5, 100, 5)))
+    a0 = blend_aucs(arrays, 0.0, 0.0, 1.0)
+    best = (objective(a0), 0.0, 0.0, 1.0, a0)
     for w in np.round(np.arange(0.0, 1.0001, 0.05), 2):
         for i, lo in enumerate(qs):
             for hi in qs[i + 1 :]:
-                a = _aucs(rows, name, float(w), float(lo), float(hi))
-                obj = float(np.nanmean([a["twin"], a["other"]]))
+                a = blend_aucs(arrays, float(w), float(lo), float(hi))
+                obj = objective(a)
                 if obj > best[0] + 1e-12:
                     best = (obj, float(w), float(lo), float(hi), a)
                 if w == 0.0:
@@ -70,7 +105,7 @@ def fit_blend(rows: list[dict], name: str) -> dict:
     """
     found = [r for r in rows if r.get("found", True)]
     out = {"candidate": name, "n_found": len(found)}
-    w, lo, hi, a = _search(found, name)
+    w, lo, hi, a = search_blend(found, name)
     out["all"] = {
         "w_reid": w,
         "reid_lo": round(lo, 4),
@@ -81,7 +116,7 @@ def fit_blend(rows: list[dict], name: str) -> dict:
     for held in (0, 1):
         fit = [r for r in found if r["half"] != held]
         test = [r for r in found if r["half"] == held]
-        w, lo, hi, _ = _search(fit, name)
+        w, lo, hi, _ = search_blend(fit, name)
         out[f"held_out_{held}"] = {
             "w_reid": w,
             "reid_lo": round(lo, 4),
