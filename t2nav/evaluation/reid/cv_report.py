@@ -37,9 +37,9 @@ def _fold_table(cv: dict) -> list[str]:
     s = cv["spread"]
     for stat in ("min", "max", "std"):
         lines.append(
-            f"| {stat} | | | {s['w_reid'][stat]:.2f} | {s['reid_lo'][stat]:g}-"
-            f"{s['reid_hi'][stat]:g} | {s['slope'][stat]:.4f} | | {s['held_out'][stat]:.4f} | "
-            "| | | | |"
+            f"| {stat} | | | {s['w_reid'][stat]:.2f} | lo {s['reid_lo'][stat]:.3g}, "
+            f"hi {s['reid_hi'][stat]:.3g} | {s['slope'][stat]:.4f} | | "
+            f"{s['held_out'][stat]:.4f} | | | | | |"
         )
     return lines
 
