@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 from dataclasses import asdict, replace
@@ -36,6 +37,9 @@ from t2nav.worlds.episodes import load_split
 from t2nav.worlds.minihouse import MiniHouseWorld
 
 __all__ = ["main"]
+
+_ITEM = r'(?:[-+.\w]+|"[^"\s]*")'
+_FLAT_LIST = re.compile(rf"\[\s+({_ITEM}(?:,\s+{_ITEM})*)\s+\]")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -147,7 +151,10 @@ def _cv(args) -> int:
     }
     out = {"meta": meta, "cv": cv}
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(out, indent=1) + "\n")
+    text = json.dumps({"meta": meta, "cv": {**cv, "grid": "GRID"}}, indent=1)
+    text = re.sub(_FLAT_LIST, lambda m: f"[{' '.join(m[1].split())}]", text)  # one line each
+    grid = ",\n".join(f"   {json.dumps(c)}" for c in cv["grid"])  # a candidate a line
+    args.out.write_text(text.replace('"grid": "GRID"', f'"grid": [\n{grid}\n  ]') + "\n")
     args.out.with_suffix(".md").write_text(cv_markdown(out))
     print(cv_markdown(out))
     return 0
