@@ -173,3 +173,26 @@ def test_plot_cv_draws_one_line_per_fold():
 
     ax = plot_cv(cross_validate(_houses(10), "dense", k=5))
     assert len(ax.lines) == 5 + 2  # five folds, the adopted and the shipped weight
+
+
+def test_matching_default_is_the_blend_the_shipped_cv_adopted():
+    import inspect
+
+    import t2nav
+    import t2nav.graphs.config as matching_config
+    from t2nav.graphs.config import MatchingConfig
+
+    shipped = json.loads((t2nav.DATA_DIR / "reid" / "blend_cv.json").read_text())
+    meta, a = shipped["meta"], shipped["cv"]["adopted"]
+    assert meta["split"] == "train" and meta["tree_clean"] and meta["pairs_commit"]
+    mc = MatchingConfig()
+    assert (mc.reid, mc.w_reid, mc.reid_lo, mc.reid_hi) == (
+        shipped["cv"]["candidate"],
+        a["w_reid"],
+        a["reid_lo"],
+        a["reid_hi"],
+    )
+    assert meta["commit"][:7] in inspect.getsource(matching_config)  # the field comment's source
+    pairs = json.loads((t2nav.DATA_DIR / "reid" / "train_pairs.json").read_text())["pairs"]
+    again = cross_validate(pairs, shipped["cv"]["candidate"], shipped["cv"]["k"])
+    assert json.loads(json.dumps(again)) == shipped["cv"]  # the file is what the code computes

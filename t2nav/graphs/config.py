@@ -8,8 +8,12 @@ EfficientNet cosines overlap, 0.51-0.94 against 0.36-0.85, chromaticity coeffici
 was chosen on the train split's pairs (``t2nav reid measure --split train``,
 ``data/reid/train_pairs.md``): dense Lite0 matching was the only candidate that, blended with
 the appearance + context score, raised goal-against-twin AUC on both held-out halves of the
-houses, on benchmark v2's goal images and again on v3's; the weight and ramp are v3's fit on
-all train pairs (v2's fit was 0.35 and 7-18 inliers).
+houses, on benchmark v2's goal images and again on v3's. The weight and ramp come from a
+5-fold cross-validation grouped by house on v3's train pairs (``t2nav reid cv``,
+``data/reid/blend_cv.md``): the folds' fits (0.35-0.45, ramps 6-20 to 7-35.7) did not agree
+by the rule of :mod:`t2nav.evaluation.reid.cv`, which then adopts the flattest value within one
+standard error of the best mean held-out score. Before it, the fit on all train pairs was
+shipped: 0.35 and 6-20 inliers on v3 (v2's fit was 0.35 and 7-18).
 
 Introduced in notebook 05.
 """
@@ -42,9 +46,11 @@ class MatchingConfig:
     full_score: float = 0.55  # ci: stage "full" from this score / belief on
     # --- re-identification of the verification view (t2nav.perception.reid, issue 19)
     reid: str = "dense"  # train: the score `t2nav reid measure` adopted ("off": none)
-    w_reid: float = 0.35  # train: its weight beside the appearance + context score
+    # w_reid / reid_lo / reid_hi: `t2nav reid cv` at commit 0ecaf38, data/reid/blend_cv.json
+    # ("adopted", rule 2: the folds did not agree); 0.35 / 6 / 20 until then
+    w_reid: float = 0.25  # train: its weight beside the appearance + context score
     reid_lo: float = 6.0  # train: raw score (dense: RANSAC inliers) mapped to 0
-    reid_hi: float = 20.0  # train: ... and to 1
+    reid_hi: float = 34.0  # train: ... and to 1
 
     def __post_init__(self) -> None:
         if self.reid not in REID_SCORES:
