@@ -126,5 +126,5 @@ def plot_cv(cv: dict, ax=None):
     lo, hi = curves["ramp"]
     ax.set_xlabel(f"w_reid (ramp {lo:g}-{hi:g} inliers)")
     ax.set_ylabel("held-out score (mean AUC)")
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7, loc="lower center", ncol=2)
     return ax
