@@ -8,7 +8,8 @@ The agent blends a re-identification score into a verified candidate's score
 maximise the mean of the two AUCs (goal against twin, goal against other) over the pairs
 where the baseline found the instance (only those reach the verifier). The choice is made
 on each half of the houses and judged on the other, then made on all of train (the values
-shipped in ``MatchingConfig``).
+shipped in ``MatchingConfig`` until the house-grouped cross-validation of
+:mod:`~t2nav.evaluation.reid.cv` replaced them).
 
 Introduced in notebook 04.
 """

@@ -42,6 +42,7 @@ __all__ = [
     "AGREE_W",
     "COARSE_RAMPS",
     "COARSE_W",
+    "SHIPPED_V3",
     "adopt",
     "coarse_grid",
     "cross_validate",
@@ -51,6 +52,9 @@ __all__ = [
     "house_folds",
 ]
 
+#: The blend that benchmark v3's shipped results ran with (w_reid, reid_lo, reid_hi): the fit on
+#: all train pairs, before this cross-validation; every fold scores it for comparison.
+SHIPPED_V3 = (0.35, 6.0, 20.0)
 #: Largest span of the folds' weights that still counts as agreement.
 AGREE_W = 0.10
 #: Largest ratio of the folds' slopes (largest over smallest) that still counts as agreement.
@@ -185,7 +189,7 @@ def _fixed(tests: list[list[dict]], name: str, w: float, lo: float, hi: float) -
     }
 
 
-def cross_validate(rows, name: str = "dense", k: int = 5, shipped=(0.35, 6.0, 20.0)) -> dict:
+def cross_validate(rows, name: str = "dense", k: int = 5, shipped=SHIPPED_V3) -> dict:
     """The house-grouped CV of candidate ``name``'s blend and the value the rule adopts.
 
     Returns a dict: ``folds`` (houses, pair counts, the fit on the other folds and its
