@@ -68,12 +68,14 @@ FLAT_FIELDS = {
 EXECUTION_FIELDS = (("detector", "backend"), ("encoder", "backend"))
 
 #: Later fields whose default is not the behaviour before them: (section, field) -> the value
-#: that reproduces that behaviour (the re-identification score of issue 19 is on by default).
+#: that reproduces that behaviour (the re-identification score of issue 19 is on by default;
+#: issue 25's fallback when no frontier is reachable replaced turning in place).
 BEFORE = {
     ("matching", "reid"): "off",
     ("matching", "w_reid"): 0.0,
     ("matching", "reid_lo"): 0.0,
     ("matching", "reid_hi"): 1.0,
+    ("navigator", "no_frontier"): "spin",
 }
 
 #: Later fields that act only through a switch: (section, field) -> (switch field, its off

@@ -9,7 +9,10 @@ from dataclasses import dataclass
 
 from t2nav.core.registry import names
 
-__all__ = ["NavigatorConfig"]
+__all__ = ["NO_FRONTIER", "NavigatorConfig"]
+
+#: The choices of ``NavigatorConfig.no_frontier`` (:mod:`t2nav.navigation.fallback`).
+NO_FRONTIER = ("sample_goal", "spin")
 
 
 @dataclass(frozen=True)
@@ -30,6 +33,9 @@ class NavigatorConfig:
     replan_interval_steps: int = 4  # design: recompute the distance field this often
     frontier_interval_steps: int = 10  # design: re-select the exploration frontier this often
     frontier_min_cells: int = 8  # design: smaller frontier clusters (under 0.4 m) are noise
+    # design (issue 25; "spin" before it): no frontier reachable -> go to the nearest frontier
+    # on a relaxed plan, else to a seeded goal sampled on the map (t2nav.navigation.fallback)
+    no_frontier: str = "sample_goal"
     # --- approach, verification and stop (t2nav.navigation.verification)
     approach_score: float = 0.2  # train: candidates at or above this are approached
     verify_score: float | None = None  # train: None = VERIFY_SCORES[perception]
@@ -51,6 +57,11 @@ class NavigatorConfig:
         if int(self.verify_max_turns) < 0:
             raise ValueError(
                 f"NavigatorConfig.verify_max_turns must be >= 0, got {self.verify_max_turns!r}"
+            )
+        if self.no_frontier not in NO_FRONTIER:
+            raise ValueError(
+                f"NavigatorConfig.no_frontier must be one of {NO_FRONTIER}, "
+                f"got {self.no_frontier!r}"
             )
         known = names("loop_response")
         if self.loop_response not in known:

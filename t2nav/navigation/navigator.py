@@ -27,6 +27,10 @@ Decision rules (documented choices)
   budget cannot. Such stops are counted apart (``stop_kind = "final_guess"``). With the
   switch off (``allow_final_guess = False``, ``AgentConfig.final_guess = "off"``) the phase
   never begins: the agent keeps exploring (or turning in place) until the budget ends.
+- **No frontier** (``no_frontier``, :mod:`t2nav.navigation.fallback`): when the explorer
+  finds no reachable frontier and no final guess begins, the agent heads for the nearest
+  frontier on a relaxed plan (5 cm cells, only mapped obstacles block), else for a seeded goal
+  sampled on the map; ``"spin"`` (the shipped v3 runs) turns in place instead.
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
   the matched region is blacklisted in frontier scoring and the frontier re-selected).
@@ -35,8 +39,8 @@ Decision rules (documented choices)
   ``verifying`` with the target within ``stop_distance_m`` (framing, judging, stopping) and
   ``approaching`` farther away. Loop truth labels revisits with it
   (:mod:`t2nav.evaluation.metrics.loops`).
-- Determinism: no randomness is used except a seeded generator for the escape turn of a stuck
-  agent; every tie is broken by index.
+- Determinism: no randomness is used except seeded generators for the escape turn of a stuck
+  agent and the fallback's sampled goal; every tie is broken by index.
 
 Introduced in notebook 05.
 """
@@ -62,6 +66,7 @@ from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.decision import Decision
 from t2nav.navigation.driving import FieldFollower, approach_ring
 from t2nav.navigation.exploration import FrontierExplorer
+from t2nav.navigation.fallback import NoFrontierFallback
 from t2nav.navigation.planner import Planner
 from t2nav.navigation.verification import Verifier
 
@@ -145,12 +150,21 @@ class Navigator:
             planner, config.replan_interval_steps, config.inflate_m, seed=seed
         )
         self.verifier = Verifier(config.verify_score, config.verify_max_turns)
+        self.fallback = NoFrontierFallback(
+            config.no_frontier,
+            planner,
+            self.explorer,
+            config.replan_interval_steps,
+            config.inflate_m,
+            seed=seed,
+        )
 
     # ------------------------------------------------------------------ events
     def bumped(self, collided: bool) -> bool:
         """True when the last MOVE_FORWARD was blocked (the field is then re-solved)."""
         if collided and self.driver.last_action == Action.MOVE_FORWARD:
             self.driver.invalidate()
+            self.fallback.invalidate()
             return True
         return False
 
@@ -191,6 +205,7 @@ class Navigator:
         xy = pose[:2]
         d = self._decide(step, pose, xy, scores, match)
         self.driver.record(d.action, xy)
+        self.fallback.record(d.action, xy)
         self.mode = self._mode(xy)
         return d
 
@@ -272,7 +287,12 @@ class Navigator:
         if frontier is None:
             if may_guess:
                 guess = self._final_guess(pose, step)
-            return Decision(Action.TURN_LEFT, None, check, guess)
+            if guess is not None:
+                return Decision(Action.TURN_LEFT, None, check, guess)
+            with self.timer.part("planning"):  # NavigatorConfig.no_frontier
+                action, goal = self.fallback.act(self.occ, pose, step)
+            return Decision(action, goal, check, None)
+        self.fallback.reset()
         key = ("frontier", (float(frontier[0]), float(frontier[1])))
         return Decision(self._go(frontier[None, :], key, pose, step), frontier, check, guess)
 
