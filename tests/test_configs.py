@@ -194,9 +194,10 @@ def test_the_fixture_reproduces_the_v2_hashes():
 
 #: The values benchmark v2's shipped runs used where issue 19's calibration moved them (the
 #: values came from the train calibration of 2026-12-17, see the git history of
-#: t2nav/agent/config.py), and re-identification off.
+#: t2nav/agent/config.py), re-identification off, and turning in place without a frontier.
 V2_BEHAVIOUR = {
     "matching.reid": "off",
+    "navigator.no_frontier": "spin",
     "navigator.approach_score": 0.3,
     "navigator.final_guess_frac": 0.8,
     "tslc.min_features": 1,
@@ -231,7 +232,7 @@ def test_canonical_view_covers_every_field_once():
         if dataclasses.is_dataclass(value):
             for g in dataclasses.fields(value):
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
-                later = ("loop_response", "reid", "w_reid", "reid_lo", "reid_hi")
+                later = ("loop_response", "reid", "w_reid", "reid_lo", "reid_hi", "no_frontier")
                 assert not new or g.name in later, (f.name, g.name)
         else:  # switches and oracle axes added later enter the view only when set
             assert (

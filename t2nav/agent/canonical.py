@@ -23,7 +23,14 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "SWITCHED", "canonical_view"]
+__all__ = [
+    "BEFORE",
+    "EXECUTION_FIELDS",
+    "FLAT_FIELDS",
+    "SWITCHED",
+    "canonical_view",
+    "missing_as_before",
+]
 
 #: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
 #: a field of AgentConfig itself), in the old field order.
@@ -155,4 +162,22 @@ def canonical_view(config) -> dict[str, Any]:
                 out[f.name] = value
         elif value != _default(f):
             out[f.name] = _plain(value)
+    return out
+
+
+def missing_as_before(agent: dict[str, Any]) -> dict[str, Any]:
+    """A nested agent configuration (``to_dict`` form) with every :data:`BEFORE` field it
+    lacks set to its old-behaviour value.
+
+    A resolved ``<name>.config.yaml`` lists every field that existed when it was written; a
+    field it lacks came later, so the run behaved as that field's :data:`BEFORE` value (e.g.
+    ``navigator.no_frontier = "spin"`` for the v3 runs). Returns a new dict; ``agent`` is
+    not changed.
+
+    Introduced in notebook 06.
+    """
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in agent.items()}
+    for (section, name), value in BEFORE.items():
+        if isinstance(out.get(section), dict) and name not in out[section]:
+            out[section][name] = value
     return out

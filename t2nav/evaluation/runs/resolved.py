@@ -19,6 +19,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from t2nav.agent.canonical import missing_as_before
 from t2nav.agent.config import AgentConfig
 from t2nav.core.overrides import dump_yaml, from_dict, to_dict
 from t2nav.evaluation.runs.lines import config_hash
@@ -91,10 +92,13 @@ def hash_of(doc: dict[str, Any], agent_default: Any = None, world_default: Any =
     """``config_hash`` of the agent and world configurations a resolved file holds.
 
     ``agent_default`` / ``world_default`` are the dataclass instances the values are set on
-    (default ``AgentConfig()`` and ``WorldConfig()``).
+    (default ``AgentConfig()`` and ``WorldConfig()``). A field the file lacks, added to the
+    kit after it was written, takes its old-behaviour value
+    (:func:`t2nav.agent.canonical.missing_as_before`).
 
     Introduced in notebook 06.
     """
-    agent = from_dict(agent_default if agent_default is not None else AgentConfig(), doc["agent"])
+    agent_doc = missing_as_before(doc["agent"])
+    agent = from_dict(agent_default if agent_default is not None else AgentConfig(), agent_doc)
     world = from_dict(world_default if world_default is not None else WorldConfig(), doc["world"])
     return config_hash(agent, world)
