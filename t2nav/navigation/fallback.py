@@ -37,6 +37,11 @@ then open on the map too; a collision marks the cells in front as obstacles, as 
    map missed.
 3. Nothing reachable at all: turn left, as ``"spin"`` does.
 
+The same relaxed plan drives the approach to a target object when the navigator's own plan
+finds no path from the agent's cell to it (:meth:`NoFrontierFallback.drive`): an agent
+still in its gap that sees a candidate would otherwise turn toward it in place until
+``approach_budget_steps`` ran out.
+
 ``"spin"`` is the behaviour of the shipped v3 runs (``t2nav.agent.canonical.BEFORE``): turn
 left in place while no frontier is found. Deterministic: the sampled goal uses its own
 seeded generator (the driving's escape turn keeps its own), ties go to the lowest index.
@@ -166,11 +171,23 @@ class NoFrontierFallback:
         if self.goal is None:
             return Action.TURN_LEFT, None
         key = (self.kind, (float(self.goal[0]), float(self.goal[1])))
-        action, reachable = self.driver.go(occ, self.goal[None, :], key, pose, step)
+        action, reachable = self.drive(occ, self.goal[None, :], key, pose, step)
         if not reachable:
             self._give_up()
             return Action.TURN_LEFT, None
         return action, self.goal
+
+    def drive(self, occ: OccupancyMap, targets, key: tuple, pose, step: int):
+        """(action, reachable) toward ``targets`` (n, 2) metres on the relaxed plan.
+
+        Also used by the navigator when its own plan finds no path from the agent's cell
+        to a target (an agent in a gap narrower than the planner's margin). With ``"spin"``:
+        ``(TURN_LEFT, False)``.
+        """
+        if self.driver is None:
+            return Action.TURN_LEFT, False
+        action, reachable = self.driver.go(occ, targets, key, pose, step)
+        return (action if reachable else Action.TURN_LEFT), reachable
 
     # ------------------------------------------------------------------ goals
     def _due(self, xy: np.ndarray, step: int) -> bool:

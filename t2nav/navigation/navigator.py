@@ -349,4 +349,6 @@ class Navigator:
             action, reachable = self.driver.go(self.occ, targets, key, pose, step)
             if not reachable and key[0] == "frontier":
                 self.explorer.give_up_current()
+            elif not reachable and self.config.no_frontier != "spin":  # a target, enclosed
+                action, _ = self.fallback.drive(self.occ, targets, key, pose, step)
         return action
