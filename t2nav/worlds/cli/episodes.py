@@ -7,6 +7,11 @@
   every split of :data:`~t2nav.worlds.generate.SPLITS` (ci, train, val). About 5 s for
   ``ci``, a minute for ``val`` and two for ``train`` on 2 cores; the test suite checks
   ``ci`` only. ``generate`` also takes ``--split all``.
+- ``verify`` also warns about *cramped starts* (:mod:`t2nav.worlds.generate.starts`): starts
+  whose gap is narrower than the agent planner's margin, so that the planner sees no way out
+  (the three val episodes of v3 that never moved). It prints their count and list per split
+  and does not fail: the agent's fallback (``NavigatorConfig.no_frontier``) walks out of
+  them, and the starts are valid for the world. ``--strict-starts`` makes them fail.
 - ``t2nav episodes validate --split ci`` loads a split with the shared loader, checks that
   every start and view point is navigable in its house, and prints counts, the start-distance
   spread and the files' SHA-256 (for the data registry).
@@ -27,6 +32,7 @@ import numpy as np
 
 from t2nav.worlds.episodes import load_split, split_path
 from t2nav.worlds.generate import SPLITS, generate_split, navigability_checker
+from t2nav.worlds.generate.starts import OPEN_RADIUS_M, PLAN_CLEARANCE_M, cramped_starts
 from t2nav.worlds.generate.stats import goal_image_stats, stats_table
 from t2nav.worlds.scene import scenes_dir
 
@@ -79,7 +85,22 @@ def _verify_one(args) -> int:
                 bad += 1
                 print(f"EXTRA {extra}")
     print(f"{args.split}: {len(files) - bad}/{len(files)} files reproduced bit for bit")
-    return 0 if bad == 0 else 1
+    cramped = _cramped(args)
+    return 0 if bad == 0 and not (cramped and args.strict_starts) else 1
+
+
+def _cramped(args) -> int:
+    """Print the split's cramped starts (a warning); returns how many."""
+    ds = load_split(args.root, args.split)
+    found = cramped_starts(ds, args.scenes)
+    print(
+        f"{'WARN' if found else 'ok  '} {args.split}: {len(found)}/{len(ds.episodes)} cramped "
+        f"starts (no planner-open space, clearance >= {PLAN_CLEARANCE_M:.2f} m, within "
+        f"{OPEN_RADIUS_M:.2f} m; the agent's no_frontier fallback must walk out)"
+    )
+    for scene, eid, clearance in found:
+        print(f"     {scene} episode {eid}: start clearance {clearance:.3f} m")
+    return len(found)
 
 
 def _validate(args) -> int:
@@ -137,6 +158,12 @@ def main(argv: list[str] | None = None) -> int:
         )
         s.add_argument("--root", default=None, help="episodes folder (default: shipped data)")
         s.add_argument("--scenes", default=None, help="scene specs folder (default: shipped)")
+        if name == "verify":
+            s.add_argument(
+                "--strict-starts",
+                action="store_true",
+                help="fail (exit 1) on cramped starts instead of warning",
+            )
         if name == "stats":
             s.add_argument(
                 "--compare", default=None, help="a second episodes folder, in more columns"

@@ -66,3 +66,6 @@ class GenerateConfig:
     image_goals_per_object: int = 3  # design: v2's
     goals_per_scene: int = 5
     lookalike_goals: int = 2
+    # design (issue 25): skip cramped starts (t2nav.worlds.generate.starts); False for the
+    # shipped splits (v3), True changes episodes: a new benchmark version
+    avoid_cramped_starts: bool = False

@@ -22,6 +22,7 @@ from t2nav.worlds.episodes import (
 )
 from t2nav.worlds.generate.config import SALT, SPLITS, GenerateConfig
 from t2nav.worlds.generate.goals import image_goals, lookalikes, pick_goals, view_points
+from t2nav.worlds.generate.starts import roomy_start_cells
 from t2nav.worlds.generate.views import main_component, object_centre
 from t2nav.worlds.geodesic import GeodesicMap
 from t2nav.worlds.minihouse import MiniHouseWorld
@@ -116,13 +117,17 @@ def scene_episodes(spec, n_episodes: int, render, world_cfg=None, cfg=None):
     episodes: list[Episode] = []
     keys = list(goals)
     n_same = {c: len(v) for c, v in spec.categories().items()}
+    roomy = np.ones(len(cells), dtype=bool)
+    if cfg.avoid_cramped_starts:
+        roomy = roomy_start_cells(spec, cfg.cell_m)[cells[:, 0], cells[:, 1]]
     for i in range(n_episodes if keys else 0):
         key = keys[i % len(keys)]
         g = goals[key]
         d = fields[key][cells[:, 0], cells[:, 1]]
         lo, hi = cfg.min_start_distance_m, min(cfg.max_start_distance_m, float(d.max()))
         target = float(rng.uniform(lo, hi))
-        valid = np.flatnonzero((d >= lo) & (d <= hi))
+        in_range = (d >= lo) & (d <= hi)
+        valid = np.flatnonzero(in_range & roomy if (in_range & roomy).any() else in_range)
         k = valid[np.argmin(np.abs(d[valid] - target))]
         x, z = (float(v) for v in gm.to_xz(cells[k]))
         yaw = float(rng.uniform(-math.pi, math.pi))
