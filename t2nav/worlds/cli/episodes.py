@@ -32,7 +32,12 @@ import numpy as np
 
 from t2nav.worlds.episodes import load_split, split_path
 from t2nav.worlds.generate import SPLITS, generate_split, navigability_checker
-from t2nav.worlds.generate.starts import OPEN_RADIUS_M, PLAN_CLEARANCE_M, cramped_starts
+from t2nav.worlds.generate.starts import (
+    OPEN_RADIUS_M,
+    PLAN_CLEARANCE_M,
+    POCKET_MIN_M2,
+    cramped_starts,
+)
 from t2nav.worlds.generate.stats import goal_image_stats, stats_table
 from t2nav.worlds.scene import scenes_dir
 
@@ -95,8 +100,9 @@ def _cramped(args) -> int:
     found = cramped_starts(ds, args.scenes)
     print(
         f"{'WARN' if found else 'ok  '} {args.split}: {len(found)}/{len(ds.episodes)} cramped "
-        f"starts (no planner-open space, clearance >= {PLAN_CLEARANCE_M:.2f} m, within "
-        f"{OPEN_RADIUS_M:.2f} m; the agent's no_frontier fallback must walk out)"
+        f"starts (no planner-open cell, clearance >= {PLAN_CLEARANCE_M:.2f} m in a piece of "
+        f">= {POCKET_MIN_M2:g} m^2, within {OPEN_RADIUS_M:.2f} m; the agent's "
+        "navigator.no_frontier fallback walks out of them)"
     )
     for scene, eid, clearance in found:
         print(f"     {scene} episode {eid}: start clearance {clearance:.3f} m")

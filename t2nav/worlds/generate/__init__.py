@@ -67,13 +67,18 @@ Choices
   about 1-20 m; houses here are 8-13 m across). A target distance is drawn uniformly in that
   range (clipped to the house's maximum) and the start is the free cell closest to it, so the
   split spreads over distances instead of piling up at short ones. Yaw uniform in [0, 2 pi).
+  A start may lie in a gap barely wider than the agent (clearance >= 0.10 m) that the agent's
+  planner sees closed (:mod:`~t2nav.worlds.generate.starts`: *cramped* starts, which
+  ``t2nav episodes verify`` reports); ``avoid_cramped_starts`` (off for the shipped splits,
+  a new benchmark version when on) takes the nearest roomy cell to the drawn distance instead.
 - Determinism: one ``numpy.random.default_rng((scene seed, 0x7A11))`` per house; output floats
   rounded to 5 decimals; the renderer (Mesa llvmpipe) is deterministic on one machine kind.
   Goal-image acceptance depends on rendered pixel counts, so another Mesa may change them.
 
 Modules: :mod:`~t2nav.worlds.generate.config` (constants, splits),
 :mod:`~t2nav.worlds.generate.views` (projection, line of sight),
-:mod:`~t2nav.worlds.generate.goals` (goals, view points, goal images) and
+:mod:`~t2nav.worlds.generate.goals` (goals, view points, goal images),
+:mod:`~t2nav.worlds.generate.starts` (cramped starts) and
 :mod:`~t2nav.worlds.generate.split` (episodes of a house, whole splits).
 
 Introduced in notebook 05.
