@@ -94,6 +94,11 @@ def _sampled(seed: int, bad=()):
 
 
 def test_without_any_frontier_a_seeded_goal_is_sampled_inside_the_room():
+    planner = Planner()
+    first = NoFrontierFallback("sample_goal", planner, FrontierExplorer(planner, 8, 10), 4, 0.15)
+    # asked for a frontier only (before a final guess): none, so no goal and no move
+    assert first.act(_closed_box(), np.zeros(3), 20, sample=False) == (Action.TURN_LEFT, None)
+    assert first.goal is None and first.steps_active == 0
     fb, goal = _sampled(0)
     assert fb.kind == "sampled"
     assert np.all(np.abs(goal) < 0.95)  # inside the walls at +-0.95 .. 1.0 m

@@ -17,19 +17,21 @@ ran out. ``t2nav episodes verify`` now flags such starts (:mod:`t2nav.worlds.gen
 
 The fallback (``"sample_goal"``, the default)
 ---------------------------------------------
-When the explorer has no frontier and no final guess begins, the agent plans on a *relaxed*
-planner: 5 cm planning cells (``plan_factor`` 1), and only mapped obstacle cells block (agent
-radius 0 in the planner; cells within ``inflate_m`` still cost ``soft_cost`` times more, so
+When the explorer has no frontier, the agent plans on a *relaxed* planner: 5 cm planning
+cells (``plan_factor`` 1), and only mapped obstacle cells block (agent radius 0 in the
+planner; cells within ``inflate_m`` still cost ``soft_cost`` times more, so
 paths keep away from walls where there is room). A gap the world lets the agent through is
 then open on the map too; a collision marks the cells in front as obstacles, as always.
 
-1. **Nearest frontier.** The goal is the frontier cell (clusters of at least
+1. **Nearest frontier** (before any final guess: a frontier on the relaxed plan means the
+   house is not explored yet). The goal is the frontier cell (clusters of at least
    ``frontier_min_cells`` cells, not one the explorer gave up) with the shortest relaxed path
    from the agent. It is chosen again every ``frontier_interval_steps`` steps (the map grows
    as the agent moves); once the agent has left the gap, the normal explorer finds a frontier
    again and takes over, and the fallback is reset.
 2. **Sampled goal** (UniGoal-style). When no frontier cell is reachable even so (the map
-   shows no free/unknown boundary the agent can get to), the goal is a cell of the map's
+   shows no free/unknown boundary the agent can get to) and no final guess begins (none
+   allowed, or no candidate seen), the goal is a cell of the map's
    window drawn uniformly among those at least :data:`SAMPLE_MIN_M` (1 m) of relaxed path
    from the agent (unknown cells included: the planner treats them as traversable), with a
    generator seeded by the episode seed; it is kept until reached (within 0.5 m), unreachable
@@ -114,7 +116,7 @@ class NoFrontierFallback:
     ----------
     goal : (2,) float or None, the fallback's current goal, metres
     kind : str or None, ``"frontier"`` or ``"sampled"``
-    steps_active : int, steps the fallback has decided so far in this episode
+    steps_active : int, steps the fallback drove toward a goal so far in this episode
 
     Introduced in notebook 05.
     """
@@ -160,21 +162,26 @@ class NoFrontierFallback:
         if self.driver is not None:
             self.driver.invalidate()
 
-    def act(self, occ: OccupancyMap, pose: np.ndarray, step: int):
-        """(action, goal (2,) metres or None) while no frontier is found at ``step``."""
+    def act(self, occ: OccupancyMap, pose: np.ndarray, step: int, sample: bool = True):
+        """(action, goal (2,) metres or None) while no frontier is found at ``step``.
+
+        ``sample`` False: only a frontier goal (the navigator asks before a final guess,
+        since a frontier on the relaxed plan means the house is not explored yet); goal None
+        when there is none (or a sampled goal is being followed).
+        """
         if self.mode == "spin":
             return Action.TURN_LEFT, None
-        self.steps_active += 1
         xy = np.asarray(pose[:2], dtype=np.float64)
         if self._due(xy, step):
-            self._choose(occ, xy, step)
-        if self.goal is None:
+            self._choose(occ, xy, step, sample)
+        if self.goal is None or (self.kind == "sampled" and not sample):
             return Action.TURN_LEFT, None
         key = (self.kind, (float(self.goal[0]), float(self.goal[1])))
         action, reachable = self.drive(occ, self.goal[None, :], key, pose, step)
         if not reachable:
             self._give_up()
             return Action.TURN_LEFT, None
+        self.steps_active += 1
         return action, self.goal
 
     def drive(self, occ: OccupancyMap, targets, key: tuple, pose, step: int):
@@ -205,7 +212,7 @@ class NoFrontierFallback:
             self.explorer.bad.append(self.goal.copy())
         self.goal, self.kind = None, None
 
-    def _choose(self, occ: OccupancyMap, xy: np.ndarray, step: int) -> None:
+    def _choose(self, occ: OccupancyMap, xy: np.ndarray, step: int, sample: bool) -> None:
         self.since = step
         bad = self.explorer.bad
         fr = find_frontiers(occ, min_size=self.explorer.min_cells)
@@ -217,6 +224,9 @@ class NoFrontierFallback:
             if np.isfinite(d).any():
                 self.goal, self.kind = pts[int(np.argmin(d))].copy(), "frontier"
                 return
+        if not sample:
+            self.goal, self.kind = None, None
+            return
         rr, cc = np.nonzero(np.isfinite(fld.dist) & (fld.dist >= SAMPLE_MIN_M))
         cand = np.stack(fld.xy(rr, cc), axis=1) if len(rr) else np.zeros((0, 2))
         for b in bad:  # never a goal given up before

@@ -28,9 +28,10 @@ Decision rules (documented choices)
   switch off (``allow_final_guess = False``, ``AgentConfig.final_guess = "off"``) the phase
   never begins: the agent keeps exploring (or turning in place) until the budget ends.
 - **No frontier** (``no_frontier``, :mod:`t2nav.navigation.fallback`): when the explorer
-  finds no reachable frontier and no final guess begins, the agent heads for the nearest
-  frontier on a relaxed plan (5 cm cells, only mapped obstacles block), else for a seeded goal
-  sampled on the map; ``"spin"`` (the shipped v3 runs) turns in place instead.
+  finds no reachable frontier, the agent heads for the nearest frontier on a relaxed plan
+  (5 cm cells, only mapped obstacles block); only without one does the final guess begin
+  ("no frontier left"), and without a guess it heads for a seeded goal sampled on the map.
+  ``"spin"`` (the shipped v3 runs) goes to the final guess at once, or turns in place.
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
   the matched region is blacklisted in frontier scoring and the frontier re-selected).
@@ -284,12 +285,16 @@ class Navigator:
             ring = approach_ring(self.sg.nodes[self.target].position[:2])
             return Decision(self._go(ring, ("target", self.target), pose, step), None, check, guess)
         frontier = self.explorer.xy
-        if frontier is None:
+        if frontier is None:  # NavigatorConfig.no_frontier: a relaxed frontier, else a guess
+            with self.timer.part("planning"):
+                action, goal = self.fallback.act(self.occ, pose, step, sample=False)
+            if goal is not None:
+                return Decision(action, goal, check, None)
             if may_guess:
                 guess = self._final_guess(pose, step)
             if guess is not None:
                 return Decision(Action.TURN_LEFT, None, check, guess)
-            with self.timer.part("planning"):  # NavigatorConfig.no_frontier
+            with self.timer.part("planning"):
                 action, goal = self.fallback.act(self.occ, pose, step)
             return Decision(action, goal, check, None)
         self.fallback.reset()
