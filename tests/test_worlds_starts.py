@@ -104,3 +104,12 @@ def test_the_generator_option_moves_cramped_starts_and_is_off_for_the_shipped_sp
     # the same draws: only the cramped starts move (to the nearest roomy cell in distance)
     moved = {a.episode_id for a, b in zip(shipped, avoided) if a.start_position != b.start_position}
     assert moved == cramped
+
+
+@needs_miniworld
+def test_verify_reports_the_cramped_starts_of_a_split(capsys):
+    from t2nav.worlds.cli.episodes import main
+
+    assert main(["verify", "--split", "ci", "--strict-starts"]) == 0  # ci has none
+    out = capsys.readouterr().out
+    assert "ok   ci: 0/12 cramped starts" in out
