@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from t2nav.navigation.planner import Planner
+from t2nav.worlds.cli.episodes import main as verify_main
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.episodes import load_split, scene_basename
 from t2nav.worlds.generate import GenerateConfig, scene_episodes
@@ -108,8 +109,6 @@ def test_the_generator_option_moves_cramped_starts_and_is_off_for_the_shipped_sp
 
 @needs_miniworld
 def test_verify_reports_the_cramped_starts_of_a_split(capsys):
-    from t2nav.worlds.cli.episodes import main
-
-    assert main(["verify", "--split", "ci", "--strict-starts"]) == 0  # ci has none
+    assert verify_main(["verify", "--split", "ci", "--strict-starts"]) == 0  # ci has none
     out = capsys.readouterr().out
     assert "ok   ci: 0/12 cramped starts" in out
