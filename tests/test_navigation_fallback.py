@@ -73,6 +73,15 @@ def test_spin_turns_and_sample_goal_heads_for_the_nearest_frontier():
     assert fb.planner.factor == 1 and fb.planner.hard_cells == 0
 
 
+
+def test_the_relaxed_frontier_is_for_an_enclosed_agent_only():
+    planner = Planner()
+    fb = NoFrontierFallback("sample_goal", planner, FrontierExplorer(planner, 3, 10), 4, 0.15)
+    assert fb.enclosed(_corridor_map(), np.zeros(2), 0)  # <= 9 cells of 0.01 m^2 reachable
+    # the 2 m room: about (1.9 - 2 * 0.2)^2 = 2.25 m^2 of planner-open floor, more than 1 m^2
+    assert not fb.enclosed(_closed_box(), np.zeros(2), 0)
+
+
 def _closed_box() -> OccupancyMap:
     """A fully explored 2 m x 2 m room (walls all round): no frontier anywhere."""
     occ = OccupancyMap(cell_m=CELL, size_m=8.0)

@@ -23,15 +23,19 @@ planner; cells within ``inflate_m`` still cost ``soft_cost`` times more, so
 paths keep away from walls where there is room). A gap the world lets the agent through is
 then open on the map too; a collision marks the cells in front as obstacles, as always.
 
-1. **Nearest frontier** (before any final guess: a frontier on the relaxed plan means the
-   house is not explored yet). The goal is the frontier cell (clusters of at least
+1. **Nearest frontier, when enclosed**: the navigator's planner reaches less than
+   :data:`ENCLOSED_M2` (1 m^2) of the map from the agent, so frontiers exist beyond a gap it
+   cannot plan through; this comes before any final guess (the house is not explored yet).
+   Not enclosed, frontiers only the relaxed plan reaches lie in walls' margins or behind gaps
+   in sparse wall points, and chasing them would waste the budget. The goal is the frontier
+   cell (clusters of at least
    ``frontier_min_cells`` cells, not one the explorer gave up) with the shortest relaxed path
    from the agent. It is chosen again every ``frontier_interval_steps`` steps (the map grows
    as the agent moves); once the agent has left the gap, the normal explorer finds a frontier
    again and takes over, and the fallback is reset.
-2. **Sampled goal** (UniGoal-style). When no frontier cell is reachable even so (the map
-   shows no free/unknown boundary the agent can get to) and no final guess begins (none
-   allowed, or no candidate seen), the goal is a cell of the map's
+2. **Sampled goal** (UniGoal-style). Otherwise (not enclosed, or no frontier cell reachable
+   even on the relaxed plan) the final guess begins if it may; without it (switched off, or
+   no candidate seen) the goal is a cell of the map's
    window drawn uniformly among those at least :data:`SAMPLE_MIN_M` (1 m) of relaxed path
    from the agent (unknown cells included: the planner treats them as traversable), with a
    generator seeded by the episode seed; it is kept until reached (within 0.5 m), unreachable
@@ -40,9 +44,9 @@ then open on the map too; a collision marks the cells in front as obstacles, as 
 3. Nothing reachable at all: turn left, as ``"spin"`` does.
 
 The same relaxed plan drives the approach to a target object when the navigator's own plan
-finds no path from the agent's cell to it (:meth:`NoFrontierFallback.drive`): an agent
-still in its gap that sees a candidate would otherwise turn toward it in place until
-``approach_budget_steps`` ran out.
+finds no path from the agent's cell to it and the agent is enclosed
+(:meth:`NoFrontierFallback.drive`): an agent still in its gap that sees a candidate would
+otherwise turn toward it in place until ``approach_budget_steps`` ran out.
 
 ``"spin"`` is the behaviour of the shipped v3 runs (``t2nav.agent.canonical.BEFORE``): turn
 left in place while no frontier is found. Deterministic: the sampled goal uses its own
@@ -66,6 +70,7 @@ from t2nav.navigation.exploration import FrontierExplorer
 from t2nav.navigation.planner import Planner
 
 __all__ = [
+    "ENCLOSED_M2",
     "NoFrontierFallback",
     "SAMPLE_BUDGET_STEPS",
     "SAMPLE_MIN_M",
@@ -78,6 +83,9 @@ SAMPLE_MIN_M = 1.0
 SAMPLE_BUDGET_STEPS = 150
 #: A goal closer than this (metres) is reached.
 _REACHED_M = 0.5
+#: The planner sees the agent enclosed when the region it can reach is smaller than this (m^2);
+#: the same size as the pocket of ``t2nav.worlds.generate.starts``.
+ENCLOSED_M2 = 1.0
 
 
 def relaxed_planner(planner: Planner) -> Planner:
@@ -136,6 +144,8 @@ class NoFrontierFallback:
             )
         self.mode = mode
         self.explorer = explorer
+        self.base = planner
+        self._enclosed: tuple[int, bool] | None = None
         self.planner = relaxed_planner(planner) if mode != "spin" else None
         self.driver = (
             FieldFollower(self.planner, replan_interval_steps, inflate_m, seed=seed)
@@ -184,6 +194,16 @@ class NoFrontierFallback:
         self.steps_active += 1
         return action, self.goal
 
+    def enclosed(self, occ: OccupancyMap, xy: np.ndarray, step: int) -> bool:
+        """True when the navigator's planner can reach less than :data:`ENCLOSED_M2` of the
+        map from ``xy`` (2,) metres (solved once per ``step``)."""
+        if self._enclosed is None or self._enclosed[0] != step:
+            fld = self.base.field_from(occ, xy)
+            side = self.base.cell_m * self.base.factor
+            area = float(np.isfinite(fld.dist).sum()) * side * side
+            self._enclosed = (step, area < ENCLOSED_M2)
+        return self._enclosed[1]
+
     def drive(self, occ: OccupancyMap, targets, key: tuple, pose, step: int):
         """(action, reachable) toward ``targets`` (n, 2) metres on the relaxed plan.
 
@@ -219,7 +239,7 @@ class NoFrontierFallback:
         cells = [f.cells_xy for f in fr if not any(np.hypot(*(f.xy - b)) < 0.5 for b in bad)]
         pts = np.vstack(cells) if cells else np.zeros((0, 2))
         fld = self.planner.field_from(occ, xy, extra_xy=pts if len(pts) else None)
-        if len(pts):
+        if len(pts) and self.enclosed(occ, xy, step):
             d = np.array([fld.at(p) for p in pts])
             if np.isfinite(d).any():
                 self.goal, self.kind = pts[int(np.argmin(d))].copy(), "frontier"

@@ -28,9 +28,10 @@ Decision rules (documented choices)
   switch off (``allow_final_guess = False``, ``AgentConfig.final_guess = "off"``) the phase
   never begins: the agent keeps exploring (or turning in place) until the budget ends.
 - **No frontier** (``no_frontier``, :mod:`t2nav.navigation.fallback`): when the explorer
-  finds no reachable frontier, the agent heads for the nearest frontier on a relaxed plan
-  (5 cm cells, only mapped obstacles block); only without one does the final guess begin
-  ("no frontier left"), and without a guess it heads for a seeded goal sampled on the map.
+  finds no reachable frontier and its planner reaches less than 1 m^2 (enclosed in a gap
+  narrower than the planner's margin), the agent heads for the nearest frontier on a relaxed
+  plan (5 cm cells, only mapped obstacles block); otherwise the final guess begins, and
+  without a guess it heads for a seeded goal sampled on the map.
   ``"spin"`` (the shipped v3 runs) goes to the final guess at once, or turns in place.
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
@@ -354,6 +355,7 @@ class Navigator:
             action, reachable = self.driver.go(self.occ, targets, key, pose, step)
             if not reachable and key[0] == "frontier":
                 self.explorer.give_up_current()
-            elif not reachable and self.config.no_frontier != "spin":  # a target, enclosed
-                action, _ = self.fallback.drive(self.occ, targets, key, pose, step)
+            elif not reachable and self.config.no_frontier != "spin":  # a target
+                if self.fallback.enclosed(self.occ, pose[:2], step):
+                    action, _ = self.fallback.drive(self.occ, targets, key, pose, step)
         return action
