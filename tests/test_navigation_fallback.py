@@ -73,13 +73,15 @@ def test_spin_turns_and_sample_goal_heads_for_the_nearest_frontier():
     assert fb.planner.factor == 1 and fb.planner.hard_cells == 0
 
 
-
 def test_the_relaxed_frontier_is_for_an_enclosed_agent_only():
     planner = Planner()
     fb = NoFrontierFallback("sample_goal", planner, FrontierExplorer(planner, 3, 10), 4, 0.15)
     assert fb.enclosed(_corridor_map(), np.zeros(2), 0)  # <= 9 cells of 0.01 m^2 reachable
-    # the 2 m room: about (1.9 - 2 * 0.2)^2 = 2.25 m^2 of planner-open floor, more than 1 m^2
-    assert not fb.enclosed(_closed_box(), np.zeros(2), 0)
+    # the room: 39 free rows and columns, 2 lost to the radius on each side: 35, i.e. 17 whole
+    # 10 cm planning cells a side, 17^2 = 289 cells = 2.89 m^2 > 1 m^2
+    field = planner.field_from(_closed_box(), np.zeros(2))
+    assert np.isfinite(field.dist).sum() == 289
+    assert not fb.enclosed(_closed_box(), np.zeros(2), 1)  # (solved once per step)
 
 
 def _closed_box() -> OccupancyMap:
