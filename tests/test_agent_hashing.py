@@ -32,6 +32,8 @@ WORDS = (
     "epsnet",
     "torch",
     "onnxruntime",
+    "spin",
+    "sample_goal",
 )
 
 #: Leaves no other value can be given today (one registered choice): they cannot change an

@@ -26,10 +26,10 @@ import os
 from pathlib import Path
 from typing import Any
 
-from t2nav.agent.canonical import BEFORE
+from t2nav.agent.canonical import missing_as_before
 from t2nav.agent.config import AgentConfig
 from t2nav.agent.hashing import HASH_RULE
-from t2nav.core.overrides import apply_overrides, dump_yaml, from_dict, to_dict
+from t2nav.core.overrides import dump_yaml, from_dict, to_dict
 from t2nav.evaluation.runs.lines import config_hash
 from t2nav.worlds.config import WorldConfig
 
@@ -116,13 +116,7 @@ def agent_of(doc: dict[str, Any], agent_default: Any = None) -> Any:
     Introduced in notebook 06.
     """
     base = agent_default if agent_default is not None else AgentConfig()
-    values = doc.get("agent") or {}
-    older = {
-        f"{section}.{name}": value
-        for (section, name), value in BEFORE.items()
-        if isinstance(values.get(section), dict) and name not in values[section]
-    }
-    return from_dict(apply_overrides(base, older), values)
+    return from_dict(base, missing_as_before(doc.get("agent") or {}))
 
 
 def rule_of(doc: dict[str, Any], source: str = "resolved configuration") -> int:
