@@ -8,7 +8,7 @@ import math
 import pytest
 
 from t2nav.agent import config as agent_config
-from t2nav.agent.canonical import EXECUTION_FIELDS
+from t2nav.agent.canonical import ACTS_ONLY_WITH, EXECUTION_FIELDS
 from t2nav.agent.config import RESOLUTION_TABLES, VERIFY_SCORES, AgentConfig
 from t2nav.agent.hashing import HASH_RULE, view_of, weights_identity
 from t2nav.agent.rule2_leaves import RULE2_LEAVES
@@ -32,11 +32,16 @@ WORDS = (
     "epsnet",
     "torch",
     "onnxruntime",
+    "per_event",
+    "per_run",
 )
 
 #: Leaves no other value can be given today (one registered choice): they cannot change an
 #: action, so nothing is asserted of them; a new leaf must not land here silently.
-SINGLE_CHOICE = {"navigator.loop_response"}
+SINGLE_CHOICE: set[str] = set()
+
+#: Leaves that act only under a switch (canonical.ACTS_ONLY_WITH): dotted key -> (switch, on).
+ACTS = {(f"{s}." if s else "") + n: sw for (s, n), sw in ACTS_ONLY_WITH.items()}
 
 EXECUTION = {f"{section}.{name}" for section, name in EXECUTION_FIELDS}
 
@@ -86,14 +91,16 @@ def _hash(agent, world=None, rule=HASH_RULE):
 @pytest.mark.parametrize("perception", PERCEPTIONS)
 def test_every_agent_leaf_changes_the_hash(perception, tmp_path):
     base = AgentConfig.ablation("full", detector=DetectorConfig(perception))
-    h0 = _hash(base)
     unchanged, no_choice = [], []
     for key in field_paths(base):
-        other = _perturbed(base, key, tmp_path)
+        start = base  # a leaf that acts only under a switch is perturbed with it on
+        if key in ACTS:
+            start = apply_overrides(base, {ACTS[key][0]: ACTS[key][1]})
+        other = _perturbed(start, key, tmp_path)
         if other is None:
             no_choice.append(key)
             continue
-        changed = _hash(other) != h0
+        changed = _hash(other) != _hash(start)
         if key in EXECUTION:
             assert not changed, f"{key}: an execution choice entered the hash"
         elif not changed:
@@ -181,3 +188,23 @@ def test_rule_2_leaves_are_todays_leaves_or_registered_later():
     """Every leaf of rule 2 still exists (none renamed away silently)."""
     leaves = set(field_paths(AgentConfig()))
     assert set(RULE2_LEAVES) <= leaves, set(RULE2_LEAVES) - leaves
+
+
+@pytest.mark.parametrize("key", sorted(ACTS))
+def test_a_switched_leaf_leaves_the_hash_while_its_switch_is_off(key, tmp_path):
+    """``loops_oracle_fires`` changes nothing without the loops oracle: neither value enters
+    the hash of ``full`` or ``baseline``; with the oracle on, only the value before it
+    (``per_run``, benchmark v3's) leaves the hash unchanged (issue 27)."""
+    from t2nav.agent.canonical import BEFORE
+
+    section, _, name = key.rpartition(".")
+    before = BEFORE[(section or None, name)]
+    for ablation in ("full", "baseline"):
+        base = AgentConfig.ablation(ablation)
+        other = _perturbed(base, key, tmp_path)
+        assert other is not None and _hash(other) == _hash(base), (ablation, key)
+        assert key not in view_of(base) and key not in view_of(other)
+        on = AgentConfig.ablation(ablation + "+loops_oracle")
+        assert view_of(on)[key] != before
+        old = on.with_values({key: before})
+        assert key not in view_of(old) and key not in view_of(old, 1)

@@ -164,10 +164,14 @@ def test_perceptions_are_the_registered_detectors():
 
 def test_registry_lists_the_components():
     assert {"efficientnet-lite0", "openclip", "histogram"} <= set(registry.names("encoder"))
-    assert registry.names("loop_response") == ("blacklist",)
+    responses = ("authors", "blacklist", "redirect", "visited_cost")
+    assert registry.names("loop_response") == responses
+    assert registry.names("explorer") == ("kit", "unigoal")
     assert EncoderConfig("openclip:ViT-B-32:x.pt").kind == "openclip"
     with pytest.raises(ValueError, match="loop_response"):
         NavigatorConfig(loop_response="teleport")
+    with pytest.raises(ValueError, match="explorer"):
+        NavigatorConfig(explorer="random")
 
 
 # ---------------------------------------------------------------------------- shipped hashes
@@ -222,6 +226,15 @@ def test_canonical_view_keeps_the_v2_hash_with_the_v2_behaviour(name, perception
     assert _old_hash(view, doc["world"]) == doc["hashes"][key]
 
 
+#: NavigatorConfig fields of issue 27 (explorers, the kit's switches, the loop responses).
+ISSUE_27 = tuple(
+    f.name
+    for f in dataclasses.fields(NavigatorConfig)
+    if f.name == "explorer"
+    or f.name.startswith(("kit_", "unigoal_", "visited_", "redirect_", "authors_"))
+)
+
+
 def test_canonical_view_covers_every_field_once():
     covered = set(FLAT_FIELDS.values())
     assert len(covered) == len(FLAT_FIELDS)
@@ -232,7 +245,7 @@ def test_canonical_view_covers_every_field_once():
         if dataclasses.is_dataclass(value):
             for g in dataclasses.fields(value):
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
-                later = ("loop_response", "reid", "w_reid", "reid_lo", "reid_hi")
+                later = ("loop_response", "reid", "w_reid", "reid_lo", "reid_hi") + ISSUE_27
                 assert not new or g.name in later, (f.name, g.name)
         else:  # switches and oracle axes added later enter the view only when set
             assert (
@@ -252,7 +265,7 @@ def test_an_added_switch_enters_the_view_only_when_set(name):
     assert view[name] == ADDED_SWITCHES[name]
 
 
-ORACLE_FIELDS = ("recognition", "loops", "recognition_iou")
+ORACLE_FIELDS = ("recognition", "loops", "recognition_iou", "loops_oracle_fires")
 
 
 def test_the_oracle_axes_enter_the_view_only_when_set():
@@ -278,7 +291,7 @@ def test_registered_targets_live_in_their_owners_package_and_resolve():
     import importlib.util
 
     for entry in registry.entries():
-        if entry.kind not in ("detector", "encoder", "loop_response"):
+        if entry.kind not in ("detector", "encoder", "loop_response", "explorer"):
             continue
         owner_pkg = entry.owner.rsplit(".", 1)[0]
         assert entry.module.startswith(owner_pkg + "."), entry

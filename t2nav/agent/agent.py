@@ -146,7 +146,9 @@ class T2NavAgent:
                     "need the evaluation's OracleChannel (open_oracle; "
                     "t2nav.evaluation.runs.oracles.oracle_episode)"
                 )
-            self.oracle = AgentOracle(self.channel, rec, lo, cfg.recognition_iou)
+            self.oracle = AgentOracle(
+                self.channel, rec, lo, cfg.recognition_iou, cfg.loops_oracle_fires
+            )
         with self.timer.part("goal_graph"):
             self.goal_graph = build_goal_graph(goal, self.detector, self.encoder)
             self.reid = ReidScorer(cfg.matching.reid)
@@ -292,15 +294,17 @@ class T2NavAgent:
         if self.oracle is not None and self.oracle.loops:
             ev = self.oracle.loop(step, self.navigator.mode, self.log.steps)
             xy = None if ev is None else ev.matched_xy
+            conf = None if ev is None else ev.confidence
         elif self.loops is None:
             return None
         else:
             res = self.loops.update(np.asarray(pose, dtype=float), step)
             ev = loop_event(step, res) if res.detected else None
             xy = res.match["position"] if res.detected else None  # unrounded
+            conf = float(res.confidence) if res.detected else None
         if ev is None:
             return None
-        self.navigator.on_loop(np.asarray(xy, dtype=float), step)
+        self.navigator.on_loop(np.asarray(xy, dtype=float), step, conf, ev.matched_step, pose)
         self.log.loop_detections.append(ev)
         return ev
 

@@ -23,7 +23,15 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "SWITCHED", "canonical_view"]
+__all__ = [
+    "ACTS_ONLY_WITH",
+    "BEFORE",
+    "EXECUTION_FIELDS",
+    "FLAT_FIELDS",
+    "SWITCHED",
+    "canonical_view",
+    "inert",
+]
 
 #: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
 #: a field of AgentConfig itself), in the old field order.
@@ -74,7 +82,28 @@ BEFORE = {
     ("matching", "w_reid"): 0.0,
     ("matching", "reid_lo"): 0.0,
     ("matching", "reid_hi"): 1.0,
+    (None, "loops_oracle_fires"): "per_run",  # issue 27: the loops oracle fires per event
 }
+
+#: Later fields that act only while another (dotted, resolved) field has one value:
+#: (section, field) -> (dotted switch, the value under which it acts). Under any other value
+#: they change nothing, and leave the view of both rules.
+ACTS_ONLY_WITH = {(None, "loops_oracle_fires"): ("loops", "oracle")}
+
+
+def inert(config, section: str | None, name: str) -> bool:
+    """Whether the later field ``section.name`` changes nothing in ``config`` (its switch of
+    :data:`ACTS_ONLY_WITH` has another value).
+
+    Introduced in notebook 06.
+    """
+    switch = ACTS_ONLY_WITH.get((section, name))
+    if switch is None:
+        return False
+    holder = config
+    for part in switch[0].split("."):
+        holder = getattr(holder, part)
+    return holder != switch[1]
 
 #: Later fields that act only through a switch: (section, field) -> (switch field, its off
 #: value); with the switch off they leave the view (they change nothing then).
@@ -151,6 +180,8 @@ def canonical_view(config) -> dict[str, Any]:
         elif f.name == "loops":
             if value == "oracle":
                 out[f.name] = value
-        elif value != _default(f):
+        elif inert(config, None, f.name):
+            continue
+        elif value != BEFORE.get((None, f.name), _default(f)):
             out[f.name] = _plain(value)
     return out

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from t2nav.agent.hashing import HASH_RULE, view_of
+from t2nav.agent.oracles import ORACLE_FIRES
 from t2nav.core.overrides import apply_overrides
 from t2nav.graphs.config import MatchingConfig
 from t2nav.mapping.config import MapConfig
@@ -148,6 +149,9 @@ class AgentConfig:
     recognition: str = "detector"  # design: RECOGNITION_MODES; "oracle" reads the goal mask
     loops: str | None = None  # design: LOOP_MODES; None = "tslc" with use_tslc, else "off"
     recognition_iou: float = 0.5  # design: a detection is the goal at IoU >= this with its mask
+    # design (issue 27): when the loops oracle triggers the loop response, ORACLE_FIRES;
+    # "per_run" was benchmark v3's (canonical.BEFORE); acts only with loops = "oracle"
+    loops_oracle_fires: str = "per_event"
 
     def __post_init__(self) -> None:
         if self.final_guess not in FINAL_GUESS:
@@ -165,6 +169,11 @@ class AgentConfig:
             raise ValueError(
                 f"AgentConfig.loops={self.loops!r} contradicts use_tslc={self.use_tslc} "
                 "(leave loops None, or set 'oracle')"
+            )
+        if self.loops_oracle_fires not in ORACLE_FIRES:
+            raise ValueError(
+                f"AgentConfig.loops_oracle_fires must be one of {ORACLE_FIRES}, "
+                f"got {self.loops_oracle_fires!r}"
             )
         if not 0.0 < float(self.recognition_iou) <= 1.0:
             raise ValueError(

@@ -28,7 +28,7 @@ import hashlib
 from pathlib import Path
 from typing import Any
 
-from t2nav.agent.canonical import BEFORE, EXECUTION_FIELDS, canonical_view
+from t2nav.agent.canonical import BEFORE, EXECUTION_FIELDS, canonical_view, inert
 from t2nav.agent.rule2_leaves import RULE2_LEAVES
 from t2nav.perception.components import NETWORK_DETECTORS
 
@@ -106,11 +106,17 @@ def _before(config: Any, key: str) -> Any:
     return f.default_factory()  # type: ignore[misc]
 
 
+def _split(key: str) -> tuple[str | None, str]:
+    section, _, name = key.rpartition(".")
+    return section or None, name
+
+
 def resolved_view(config) -> dict[str, Any]:
     """Rule 2's dict of an ``AgentConfig``: each leaf of :meth:`resolved` by dotted path.
 
     The leaves of :data:`~t2nav.agent.rule2_leaves.RULE2_LEAVES` enter whatever their value;
-    a leaf added since enters only where it differs from :func:`_before`; the inference
+    a leaf added since enters only where it differs from :func:`_before` and acts
+(:func:`~t2nav.agent.canonical.inert`: its switch is on); the inference
     backends never (:data:`~t2nav.agent.canonical.EXECUTION_FIELDS`). A network detector's
     weights enter as ``detector.weights_identity`` (:func:`weights_identity`) instead of
     their path.
@@ -133,7 +139,9 @@ def resolved_view(config) -> dict[str, Any]:
     for key, value in _leaves(res).items():
         if key in execution:
             continue
-        if key in known or value != _before(res, key):
+        if key in known:
+            out[key] = value
+        elif value != _before(res, key) and not inert(res, *_split(key)):
             out[key] = value
     identity = weights_identity(res.detector)
     out["detector.weights_identity"] = identity

@@ -14,10 +14,17 @@ evaluation fills before each step.
   verifier accepts exactly the goal. TeRM still folds these scores; it has no recognition
   left to do.
 - **Loops** (``AgentConfig.loops = "oracle"``): the channel says when a step is a true revisit
-  of an earlier step's place (:mod:`t2nav.evaluation.metrics.loops`'s definition). The first
-  step of each true loop event (a run of consecutive revisit steps) at which the navigator is
-  exploring triggers the loop response once, at the agent's own pose of the revisited step;
-  the detector does not run.
+  of an earlier step's place (:mod:`t2nav.evaluation.metrics.loops`'s definition), and the
+  loop response (whichever ``NavigatorConfig.loop_response`` selects) is triggered at the
+  agent's own pose of the revisited step, with confidence 1.0; the detector does not run.
+  When it fires is ``AgentConfig.loops_oracle_fires``:
+
+  - ``"per_event"`` (the default since issue 27): at the first step of every exploring
+    revisit event, a run of consecutive revisit steps during which the navigator is
+    exploring (its mode after the previous step's decision, the mode it explores with). A
+    run of revisit steps that leaves exploring and comes back fires again.
+  - ``"per_run"`` (benchmark v3's lines, :data:`t2nav.agent.canonical.BEFORE`): once per run
+    of consecutive revisit steps, at its first step in exploring mode.
 
 Introduced in notebook 06.
 """
@@ -31,7 +38,10 @@ import numpy as np
 from t2nav.core.oracle import OracleChannel
 from t2nav.core.record import LoopEvent, StepRecord
 
-__all__ = ["AgentOracle", "best_iou"]
+__all__ = ["ORACLE_FIRES", "AgentOracle", "best_iou"]
+
+#: When the loops oracle triggers the loop response (``AgentConfig.loops_oracle_fires``).
+ORACLE_FIRES = ("per_event", "per_run")
 
 
 def best_iou(masks: Sequence[np.ndarray], target: np.ndarray | None) -> tuple[int | None, float]:
@@ -72,11 +82,21 @@ class AgentOracle:
     recognition : bool, use its goal masks
     loops : bool, use its revisits
     iou : float, IoU at which a detection is the goal
+    fires : str, ``"per_event"`` or ``"per_run"`` (:data:`ORACLE_FIRES`, module docstring)
 
     Introduced in notebook 06.
     """
 
-    def __init__(self, channel: OracleChannel, recognition: bool, loops: bool, iou: float) -> None:
+    def __init__(
+        self,
+        channel: OracleChannel,
+        recognition: bool,
+        loops: bool,
+        iou: float,
+        fires: str = "per_event",
+    ) -> None:
+        if fires not in ORACLE_FIRES:
+            raise ValueError(f"loop oracle: fires must be one of {ORACLE_FIRES}, got {fires!r}")
         if recognition and not channel.carries_goal:
             raise ValueError("recognition oracle: the channel carries no goal mask")
         if loops and not channel.carries_revisits:
@@ -84,6 +104,7 @@ class AgentOracle:
         self.channel = channel
         self.recognition, self.loops, self.iou = bool(recognition), bool(loops), float(iou)
         self.goal_nodes: set[int] = set()
+        self.fires = fires
         self._event_open = False
         self._responded = False
 
@@ -126,7 +147,11 @@ class AgentOracle:
             return None
         if not self._event_open:
             self._event_open, self._responded = True, False
-        if self._responded or mode != "exploring":
+        if mode != "exploring":
+            if self.fires == "per_event":  # the exploring event ends here
+                self._responded = False
+            return None
+        if self._responded:
             return None
         t, s = (int(x) for x in rv)
         if t != step or not 0 <= s < len(steps):

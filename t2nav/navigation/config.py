@@ -30,6 +30,18 @@ class NavigatorConfig:
     replan_interval_steps: int = 4  # design: recompute the distance field this often
     frontier_interval_steps: int = 10  # design: re-select the exploration frontier this often
     frontier_min_cells: int = 8  # design: smaller frontier clusters (under 0.4 m) are noise
+    # --- which explorer chooses the frontier (design; t2nav.navigation.exploration, .unigoal)
+    explorer: str = "kit"  # design: a registered explorer ("kit", "unigoal")
+    # the kit's three anti-loop rules (design; on = the kit's behaviour since v1)
+    kit_skip_reached: bool = True  # design: a reached frontier is never picked again
+    kit_hysteresis: bool = True  # design: keep the current frontier within 0.2 of the best
+    kit_gain_evidence: bool = True  # design: information-gain and goal-evidence terms
+    # UniGoal's get_goal (unigoal: src/graph/graph.py, read for issue 27)
+    unigoal_min_dist_m: float = 3.0  # unigoal: frontier cells nearer than this are dropped
+    unigoal_max_dist_m: float = 13.0  # unigoal: distances are clipped at this
+    unigoal_obstacle_dilate_cells: int = 4  # unigoal: obstacles dilated by this disc (cells)
+    unigoal_replan_steps: int = 40  # unigoal: re-choose the goal this often (num_local_steps)
+    unigoal_reached_m: float = 0.5  # unigoal: re-choose within this of the goal (10 cells)
     # --- approach, verification and stop (t2nav.navigation.verification)
     approach_score: float = 0.2  # train: candidates at or above this are approached
     verify_score: float | None = None  # train: None = VERIFY_SCORES[perception]
@@ -44,6 +56,18 @@ class NavigatorConfig:
     loop_response: str = "blacklist"  # design: a registered loop response
     blacklist_radius_m: float = 2.0  # design: region around the matched earlier position
     blacklist_steps: int = 60  # design: how long a loop region stays blacklisted
+    # visited_cost: each confirmed loop location costs the frontiers whose path crosses it
+    visited_radius_m: float = 1.0  # design: a path crosses a location within this (revisit r)
+    visited_cost_m: float = 4.0  # design: path metres added per crossed location
+    # redirect: drop the frontier, penalise frontiers near the cycle's centroid for a while
+    redirect_margin_m: float = 1.0  # design: penalised out to the cycle's extent plus this
+    redirect_cost_m: float = 6.0  # design: path metres added at the centroid (0 at the edge)
+    redirect_steps: int = 60  # design: how long a cycle stays penalised (as blacklist_steps)
+    # authors: the released code's response (paper code; radius and duration read here)
+    authors_min_confidence: float = 0.7  # paper (released code): respond to detections above this confidence
+    authors_factor: float = 0.3  # paper (released code): scores near the current pose multiplied by this
+    authors_radius_m: float = 1.5  # design: the code's 30 cells at 5 cm (its units mixed)
+    authors_window_steps: int = 30  # paper (released code's 30-pose window): acts this long
 
     def __post_init__(self) -> None:
         if int(self.plan_factor) < 1:
@@ -51,6 +75,20 @@ class NavigatorConfig:
         if int(self.verify_max_turns) < 0:
             raise ValueError(
                 f"NavigatorConfig.verify_max_turns must be >= 0, got {self.verify_max_turns!r}"
+            )
+        if self.explorer not in names("explorer"):
+            raise ValueError(
+                f"NavigatorConfig.explorer must be one of {names('explorer')}, "
+                f"got {self.explorer!r}"
+            )
+        if not 0.0 < float(self.authors_factor) <= 1.0:
+            raise ValueError(
+                f"NavigatorConfig.authors_factor must be in (0, 1], got {self.authors_factor!r}"
+            )
+        if int(self.unigoal_replan_steps) < 1:
+            raise ValueError(
+                "NavigatorConfig.unigoal_replan_steps must be >= 1, got "
+                f"{self.unigoal_replan_steps!r}"
             )
         known = names("loop_response")
         if self.loop_response not in known:

@@ -30,6 +30,9 @@ Decision rules (documented choices)
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
   the matched region is blacklisted in frontier scoring and the frontier re-selected).
+- **Exploration**: the explorer of ``NavigatorConfig.explorer`` chooses the frontier (``kit``,
+  :mod:`t2nav.navigation.exploration`; ``unigoal``, :mod:`t2nav.navigation.unigoal`, which is
+  given the position of the matcher's best non-rejected candidate as the goal position).
 - **Mode** (:attr:`Navigator.mode`, logged per step as ``StepRecord.mode``): after each
   decision, ``final_guess`` once the final guess began, else ``exploring`` without a target,
   ``verifying`` with the target within ``stop_distance_m`` (framing, judging, stopping) and
@@ -61,7 +64,8 @@ from t2nav.memory.beliefs import CandidateBeliefs
 from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.decision import Decision
 from t2nav.navigation.driving import FieldFollower, approach_ring
-from t2nav.navigation.exploration import FrontierExplorer
+from t2nav.navigation.exploration import Explorer
+from t2nav.navigation.loop_memory import LoopContext, LoopMemory
 from t2nav.navigation.planner import Planner
 from t2nav.navigation.verification import Verifier
 
@@ -92,9 +96,11 @@ class Navigator:
     mode : str, one of :data:`t2nav.core.record.MODES`, set by each :meth:`decide`
     score_filter : callable or None, maps the final guess's candidate scores (node id ->
         score) to others (the agent's recognition oracle sets it; None otherwise)
-    blacklist : Blacklist, TSLC's loop regions
+    blacklist : Blacklist, TSLC's loop regions (``loop_memory.blacklist``)
+    loop_memory : LoopMemory, what the loop responses left for the frontier choice
     loop_response : LoopResponse, what a loop detection does (``config.loop_response``)
-    explorer : FrontierExplorer, the exploration frontier
+    explorer : Explorer, the exploration frontier (``config.explorer``)
+    trail : list of (2,) float, the agent's position at each decided step, metres
     driver : FieldFollower, the distance field toward the sub-goal and the escape turn
     verifier : Verifier, the framing and judging of the target before STOP
 
@@ -129,10 +135,10 @@ class Navigator:
         self.timer = timer if timer is not None else PartTimer()
         self.full_turn = planner.turns_per_revolution
         self.blacklist = Blacklist()
+        self.loop_memory = LoopMemory(self.blacklist)
         self.loop_response = lookup("loop_response", config.loop_response)(config)
-        self.explorer = FrontierExplorer(
-            planner, config.frontier_min_cells, config.frontier_interval_steps
-        )
+        self.explorer: Explorer = lookup("explorer", config.explorer)(config, planner)
+        self.trail: list[np.ndarray] = []
         self.rejected: set[int] = set()
         self.reject_scores: dict[int, float] = {}
         self.target: int | None = None
@@ -154,10 +160,29 @@ class Navigator:
             return True
         return False
 
-    def on_loop(self, matched_xy: np.ndarray, step: int) -> None:
-        """TSLC's response to a loop detection at ``step`` (by default: blacklist the matched
-        region, :mod:`t2nav.navigation.loop_responses`)."""
-        self.loop_response.respond(matched_xy, step, self.blacklist, self.explorer)
+    def on_loop(
+        self,
+        matched_xy: np.ndarray,
+        step: int,
+        confidence: float = 1.0,
+        matched_step: int | None = None,
+        pose: np.ndarray | None = None,
+    ) -> None:
+        """The loop response to a detection at ``step`` of the place ``matched_xy`` (2,) m
+        (by default: blacklist the matched region, :mod:`t2nav.navigation.loop_responses`).
+
+        ``confidence`` is the detection's, ``matched_step`` the matched place's step (the
+        cycle runs from there to now, from :attr:`trail`), ``pose`` (3,) the agent's now.
+        """
+        here = self.trail[-1] if pose is None and self.trail else pose
+        here = np.asarray(matched_xy if here is None else here, dtype=float)[:2]
+        first = len(self.trail) if matched_step is None else max(int(matched_step), 0)
+        cycle = np.array(self.trail[first:] + [here]).reshape(-1, 2)
+        loop = LoopContext(
+            int(step), np.asarray(matched_xy, dtype=float)[:2], matched_step,
+            float(confidence), here, cycle,
+        )
+        self.loop_response.respond(loop, self.loop_memory, self.explorer)
 
     def verification_view(self, pose: np.ndarray, step: int) -> int | None:
         """The target whose current view is to be re-encoded for judging, or None.
@@ -189,6 +214,7 @@ class Navigator:
         pulls the frontiers).
         """
         xy = pose[:2]
+        self.trail.append(np.asarray(xy, dtype=float).copy())
         d = self._decide(step, pose, xy, scores, match)
         self.driver.record(d.action, xy)
         self.mode = self._mode(xy)
@@ -262,7 +288,14 @@ class Navigator:
             if late and self.rejected and may_guess:
                 guess = self._final_guess(pose, step)
             elif self.explorer.select(
-                self.occ, xy, step, match.evidence_xy, match.evidence_w, self.blacklist
+                self.occ,
+                xy,
+                step,
+                match.evidence_xy,
+                match.evidence_w,
+                self.blacklist,
+                memory=self.loop_memory,
+                goal_xy=self._goal_position(match),
             ):
                 self.driver.invalidate()  # a new frontier
         if self.final_guess and self.target is not None and guess is not None:
@@ -275,6 +308,13 @@ class Navigator:
             return Decision(Action.TURN_LEFT, None, check, guess)
         key = ("frontier", (float(frontier[0]), float(frontier[1])))
         return Decision(self._go(frontier[None, :], key, pose, step), frontier, check, guess)
+
+    def _goal_position(self, match) -> np.ndarray | None:
+        """Where the matcher predicts the goal: its best non-rejected candidate, or None."""
+        best = getattr(match, "best", None)
+        if best is None or best in self.rejected or best not in self.sg.nodes:
+            return None
+        return np.asarray(self.sg.nodes[best].position, dtype=float)[:2]
 
     def _choose_target(self, scores, step) -> None:
         cfg = self.config

@@ -117,11 +117,12 @@ def agent_of(doc: dict[str, Any], agent_default: Any = None) -> Any:
     """
     base = agent_default if agent_default is not None else AgentConfig()
     values = doc.get("agent") or {}
-    older = {
-        f"{section}.{name}": value
-        for (section, name), value in BEFORE.items()
-        if isinstance(values.get(section), dict) and name not in values[section]
-    }
+    older: dict[str, Any] = {}
+    for (section, name), value in BEFORE.items():
+        if section is None and name not in values:  # a field of AgentConfig itself
+            older[name] = value
+        elif isinstance(values.get(section), dict) and name not in values[section]:
+            older[f"{section}.{name}"] = value
     return from_dict(apply_overrides(base, older), values)
 
 
