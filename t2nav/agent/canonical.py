@@ -105,6 +105,7 @@ def inert(config, section: str | None, name: str) -> bool:
         holder = getattr(holder, part)
     return holder != switch[1]
 
+
 #: Later fields that act only through a switch: (section, field) -> (switch field, its off
 #: value); with the switch off they leave the view (they change nothing then).
 SWITCHED = {

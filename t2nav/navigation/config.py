@@ -63,11 +63,11 @@ class NavigatorConfig:
     redirect_margin_m: float = 1.0  # design: penalised out to the cycle's extent plus this
     redirect_cost_m: float = 6.0  # design: path metres added at the centroid (0 at the edge)
     redirect_steps: int = 60  # design: how long a cycle stays penalised (as blacklist_steps)
-    # authors: the released code's response (paper code; radius and duration read here)
-    authors_min_confidence: float = 0.7  # paper (released code): respond to detections above this confidence
-    authors_factor: float = 0.3  # paper (released code): scores near the current pose multiplied by this
+    # authors: the released code's response ("paper": its released code; radius, duration read)
+    authors_min_confidence: float = 0.7  # paper: respond to detections above this confidence
+    authors_factor: float = 0.3  # paper: scores near the current pose are multiplied by this
     authors_radius_m: float = 1.5  # design: the code's 30 cells at 5 cm (its units mixed)
-    authors_window_steps: int = 30  # paper (released code's 30-pose window): acts this long
+    authors_window_steps: int = 30  # paper: its 30-pose window, read as how long it acts
 
     def __post_init__(self) -> None:
         if int(self.plan_factor) < 1:

@@ -59,6 +59,19 @@ class LoopContext:
     pose_xy: np.ndarray
     cycle_xy: np.ndarray
 
+    @classmethod
+    def of(cls, step, matched_xy, confidence, matched_step, pose, trail) -> LoopContext:
+        """The context of a detection at ``step``: ``pose`` (3,) or None (the last of
+        ``trail``, the agent's (2,) positions by step), the cycle from ``matched_step`` on;
+        ``confidence`` None counts as 1.0. Introduced in notebook 05."""
+        here = trail[-1] if pose is None and trail else pose
+        here = np.asarray(matched_xy if here is None else here, dtype=float)[:2]
+        first = len(trail) if matched_step is None else max(int(matched_step), 0)
+        cycle = np.array(list(trail[first:]) + [here]).reshape(-1, 2)
+        conf = 1.0 if confidence is None else float(confidence)
+        matched = np.asarray(matched_xy, dtype=float)[:2]
+        return cls(int(step), matched, matched_step, conf, here, cycle)
+
 
 def field_at(field, xy: np.ndarray) -> np.ndarray:
     """Field values (metres) at episode points ``xy`` (n, 2); ``inf`` outside the window.

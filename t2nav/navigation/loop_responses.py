@@ -12,7 +12,10 @@ explorers alike (``NavigatorConfig.loop_response`` selects one):
   episode as a confirmed loop location; every frontier whose planned path (the descent of the
   explorer's distance field) passes within ``visited_radius_m`` of it pays ``visited_cost_m``
   metres of path per such location. A location within ``visited_radius_m`` of a kept one is
-  the same place (kept once). The frontier is re-selected at once.
+  the same place (kept once). The frontier is re-selected at once. While the agent stands
+  within the disc of a location (as it does at the detection), every path crosses it and
+  the cost changes no choice: the response acts when the agent would plan back through a
+  loop's place from elsewhere.
 - :class:`RedirectResponse` (``"redirect"``): the current frontier is dropped, and for
   ``redirect_steps`` steps frontiers near the cycle (the agent's positions from the matched
   step to now) pay ``redirect_cost_m * max(0, 1 - |x - c| / R)`` metres of path: ``c`` the

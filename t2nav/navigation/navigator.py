@@ -164,7 +164,7 @@ class Navigator:
         self,
         matched_xy: np.ndarray,
         step: int,
-        confidence: float = 1.0,
+        confidence: float | None = 1.0,
         matched_step: int | None = None,
         pose: np.ndarray | None = None,
     ) -> None:
@@ -174,14 +174,7 @@ class Navigator:
         ``confidence`` is the detection's, ``matched_step`` the matched place's step (the
         cycle runs from there to now, from :attr:`trail`), ``pose`` (3,) the agent's now.
         """
-        here = self.trail[-1] if pose is None and self.trail else pose
-        here = np.asarray(matched_xy if here is None else here, dtype=float)[:2]
-        first = len(self.trail) if matched_step is None else max(int(matched_step), 0)
-        cycle = np.array(self.trail[first:] + [here]).reshape(-1, 2)
-        loop = LoopContext(
-            int(step), np.asarray(matched_xy, dtype=float)[:2], matched_step,
-            float(confidence), here, cycle,
-        )
+        loop = LoopContext.of(step, matched_xy, confidence, matched_step, pose, self.trail)
         self.loop_response.respond(loop, self.loop_memory, self.explorer)
 
     def verification_view(self, pose: np.ndarray, step: int) -> int | None:

@@ -180,7 +180,15 @@ class UniGoalExplorer:
         return bool(np.hypot(*(np.asarray(xy)[:2] - self.xy)) < self.reached_m)
 
     def select(
-        self, occ, xy, step, evidence_xy, evidence_w, blacklist, memory=None, goal_xy=None
+        self,
+        occ,
+        xy,
+        step: int,
+        evidence_xy,
+        evidence_w,
+        blacklist,
+        memory: LoopMemory | None = None,
+        goal_xy: np.ndarray | None = None,
     ) -> bool:
         """Keep or re-choose the goal for the agent at ``xy`` (2,) m at ``step``.
 
