@@ -207,3 +207,26 @@ def test_default_hashes_are_the_shipped_ones(perception):
         new = [k for k in view if k.startswith("navigator.") and "_" in k.split(".")[1]]
         assert not [k for k in new if k.split(".")[1].startswith(("kit_", "unigoal_"))]
         assert "navigator.explorer" not in view and "loops_oracle_fires" not in view
+
+
+def test_the_navigator_builds_both_by_name_and_hands_the_cycle_over():
+    from t2nav.agent import T2NavAgent
+    from t2nav.graphs.config import MatchingConfig
+    from t2nav.perception.config import EncoderConfig
+    from t2nav.worlds.toy import two_room_world
+
+    world, eps = two_room_world()
+    cfg = AgentConfig.ablation(
+        "tslc", encoder=EncoderConfig("histogram"), matching=MatchingConfig(reid="off")
+    ).with_values({"navigator.explorer": "unigoal", "navigator.loop_response": "redirect"})
+    agent = T2NavAgent(cfg, world.config)
+    agent.reset(world.reset(eps[0]), seed=0)
+    nav = agent.navigator
+    assert isinstance(nav.explorer, UniGoalExplorer)
+    nav.trail = [np.array([0.1 * t, 0.0]) for t in range(20)]
+    nav.on_loop(np.array([0.5, 0.0]), 20, 0.9, 5, np.array([0.6, 0.1, 0.0]))
+    ((c, extent, cost, until),) = nav.loop_memory.cycles
+    # the cycle: steps 5..19 (x = 0.5 .. 1.9) and the pose now (0.6, 0.1)
+    np.testing.assert_allclose(c, [18.6 / 16, 0.1 / 16])
+    assert extent == pytest.approx(np.hypot(1.9 - 18.6 / 16, 0.1 / 16) + 1.0)
+    assert (cost, until) == (6.0, 80)
