@@ -135,7 +135,7 @@ def test_authors_multiplier_and_its_gate(explorer, conf):
     if explorer == "kit":  # at x = 1.2: east opening 0.8 m (score ~0.87), west ~0.47
         occ, pose = room_with_two_openings(), (1.2, 0.0)
         ex = FrontierExplorer(Planner(), 8, 10)
-    else:  # UniGoal drops cells nearer than 3 m, so a 1.5 m disc meets none of its cells
+    else:  # UniGoal drops cells nearer than 3 m: in this corridor the 1.5 m disc meets none
         occ, pose = corridor(5.0, 4.5), (0.0, 0.0)
         ex = UniGoalExplorer(Planner())
     memory = respond("authors", loop(conf=conf, pose=pose), ex)

@@ -114,23 +114,22 @@ def _split(key: str) -> tuple[str | None, str]:
 def resolved_view(config) -> dict[str, Any]:
     """Rule 2's dict of an ``AgentConfig``: each leaf of :meth:`resolved` by dotted path.
 
-        The leaves of :data:`~t2nav.agent.rule2_leaves.RULE2_LEAVES` enter whatever their value;
-        a leaf added since enters only where it differs from :func:`_before` and acts
-    (:func:`~t2nav.agent.canonical.inert`: its switch is on); the inference
-        backends never (:data:`~t2nav.agent.canonical.EXECUTION_FIELDS`). A network detector's
-        weights enter as ``detector.weights_identity`` (:func:`weights_identity`) instead of
-        their path.
+    The leaves of :data:`~t2nav.agent.rule2_leaves.RULE2_LEAVES` enter whatever their value;
+    a leaf added since enters only where it differs from :func:`_before` and acts (its switch
+    is on, :func:`~t2nav.agent.canonical.inert`); the inference backends never
+    (:data:`~t2nav.agent.canonical.EXECUTION_FIELDS`). A network detector's weights enter as
+    ``detector.weights_identity`` (:func:`weights_identity`) instead of their path.
 
-        Parameters
-        ----------
-        config : t2nav.agent.config.AgentConfig
+    Parameters
+    ----------
+    config : t2nav.agent.config.AgentConfig
 
-        Returns
-        -------
-        dict of JSON types: ``{"__class__": "AgentConfig", "use_term": True, ...,
-        "navigator.verify_score": 0.525, "detector.weights_identity": "sha256:...", ...}``
+    Returns
+    -------
+    dict of JSON types: ``{"__class__": "AgentConfig", "use_term": True, ...,
+    "navigator.verify_score": 0.525, "detector.weights_identity": "sha256:...", ...}``
 
-        Introduced in notebook 06.
+    Introduced in notebook 06.
     """
     res = config.resolved()
     execution = {f"{section}.{name}" for section, name in EXECUTION_FIELDS}
