@@ -66,7 +66,7 @@ from t2nav.mapping.frontiers import find_frontiers
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.navigation.config import NO_FRONTIER
 from t2nav.navigation.driving import FieldFollower
-from t2nav.navigation.exploration import FrontierExplorer
+from t2nav.navigation.exploration import Explorer
 from t2nav.navigation.planner import Planner
 
 __all__ = [
@@ -114,11 +114,13 @@ class NoFrontierFallback:
     ----------
     mode : str, one of :data:`NO_FRONTIER`
     planner : Planner, the navigator's (its motion and margins are copied)
-    explorer : FrontierExplorer, whose ``min_cells``, ``interval_steps`` and ``bad`` list
+    explorer : Explorer; the kit's ``min_cells``, ``interval_steps`` and ``bad`` list
         the fallback shares
     replan_interval_steps : int, the driving's re-solve interval
     inflate_m : float, the driving's stand-point margin, metres
     seed : int, seeds the sampled goals
+    min_cells, interval_steps : int, the frontier size and re-choice interval of an explorer
+        that has none of its own (``frontier_min_cells``, ``frontier_interval_steps``)
 
     Attributes
     ----------
@@ -133,10 +135,12 @@ class NoFrontierFallback:
         self,
         mode: str,
         planner: Planner,
-        explorer: FrontierExplorer,
+        explorer: Explorer,
         replan_interval_steps: int,
         inflate_m: float,
         seed: int = 0,
+        min_cells: int = 8,
+        interval_steps: int = 10,
     ) -> None:
         if mode not in NO_FRONTIER:
             raise ValueError(
@@ -144,6 +148,11 @@ class NoFrontierFallback:
             )
         self.mode = mode
         self.explorer = explorer
+        # an explorer without the kit's list of given-up places (unigoal keeps no memory):
+        # the fallback keeps its own, so its relaxed goals are still never chosen twice
+        self.bad: list[np.ndarray] = getattr(explorer, "bad", [])
+        self.min_cells = int(getattr(explorer, "min_cells", min_cells))
+        self.interval_steps = int(getattr(explorer, "interval_steps", interval_steps))
         self.base = planner
         self._enclosed: tuple[int, bool] | None = None
         self.planner = relaxed_planner(planner) if mode != "spin" else None
@@ -223,19 +232,19 @@ class NoFrontierFallback:
         if float(np.hypot(*(self.goal - xy))) < _REACHED_M:
             self._give_up()
             return True
-        budget = self.explorer.interval_steps if self.kind == "frontier" else SAMPLE_BUDGET_STEPS
+        budget = self.interval_steps if self.kind == "frontier" else SAMPLE_BUDGET_STEPS
         return step - self.since >= budget
 
     def _give_up(self) -> None:
         """The goal was reached or cannot be reached: never choose it again."""
         if self.goal is not None:
-            self.explorer.bad.append(self.goal.copy())
+            self.bad.append(self.goal.copy())
         self.goal, self.kind = None, None
 
     def _choose(self, occ: OccupancyMap, xy: np.ndarray, step: int, sample: bool) -> None:
         self.since = step
-        bad = self.explorer.bad
-        fr = find_frontiers(occ, min_size=self.explorer.min_cells)
+        bad = self.bad
+        fr = find_frontiers(occ, min_size=self.min_cells)
         cells = [f.cells_xy for f in fr if not any(np.hypot(*(f.xy - b)) < 0.5 for b in bad)]
         pts = np.vstack(cells) if cells else np.zeros((0, 2))
         fld = self.planner.field_from(occ, xy, extra_xy=pts if len(pts) else None)
