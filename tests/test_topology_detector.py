@@ -166,7 +166,7 @@ def test_bad_input_and_config():
     with pytest.raises(ValueError, match="poses"):
         det.update(np.zeros((4, 2)))
     with pytest.raises(ValueError, match="mode"):
-        TSLCConfig(mode="segments")
+        TSLCConfig(mode="spiral")
     with pytest.raises(ValueError, match="eps_max_m"):
         TSLCConfig(eps_max_m=-1.0)
     assert LoopDetector.from_config(TSLCConfig(mode="window")).config.mode == "window"

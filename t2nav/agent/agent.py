@@ -218,7 +218,7 @@ class T2NavAgent:
             if rec is not None:  # the matcher is told which candidate is the goal
                 m.scores = rec.scores(m.scores, self.navigator.rejected)
         with part("memory"):
-            scores = self._decision_scores(seen, m, step)
+            scores = self._decision_scores(seen, m, step, pose)
             if rec is not None:  # and so is the verifier
                 scores = rec.scores(scores, self.navigator.rejected)
         with part("loops"):
@@ -271,7 +271,7 @@ class T2NavAgent:
             encode_labels=(label,) if label else (),
         )
 
-    def _decision_scores(self, seen, m, step) -> dict[int, float]:
+    def _decision_scores(self, seen, m, step, pose) -> dict[int, float]:
         """Fold this step's views of goal-category candidates into the beliefs (TeRM)."""
         label = self.goal_graph.label
         views = []
@@ -279,7 +279,7 @@ class T2NavAgent:
             node = self.sg.nodes[nid]
             if node.label == label and nid in m.scores:
                 views.append((nid, node.position, node.feature, node.label, m.scores[nid]))
-        self.beliefs.update(step, views)
+        self.beliefs.update(step, views, camera_xy=pose[:2])  # the camera: TeRM's readings
         return self.beliefs.decision_scores(m.scores)
 
     def update_loops(self, pose, step: int) -> LoopEvent | None:

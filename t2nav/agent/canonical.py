@@ -87,6 +87,22 @@ SWITCHED = {
 #: Sections kept whole in the view (as the old configuration nested them).
 WHOLE = ("term", "tslc")
 
+#: Fields added to the whole sections since (issue 27's readings and TSLC mode): left out of
+#: the nested dict, they enter as ``"<section>.<field>"`` only where they differ from their
+#: default, like any later field, so that every earlier view stays.
+ADDED_TO_WHOLE = {
+    "term": (
+        "reading",
+        "view_move_m",
+        "view_turn_deg",
+        "gate_views",
+        "gate_agree_score",
+        "twin_high_score",
+        "twin_margin",
+    ),
+    "tslc": ("segment_poses",),
+}
+
 
 def _plain(obj: Any) -> Any:
     """A dataclass as ``{"__class__": name, field: value, ...}``, recursively (JSON types)."""
@@ -133,7 +149,13 @@ def canonical_view(config) -> dict[str, Any]:
         holder = config if section is None else getattr(config, section)
         out[old] = _plain(getattr(holder, name))
     for section in WHOLE:
-        out[section] = _plain(getattr(config, section))
+        value = getattr(config, section)
+        out[section] = _plain(value)
+        for name in ADDED_TO_WHOLE.get(section, ()):
+            del out[section][name]
+            g = next(h for h in dataclasses.fields(value) if h.name == name)
+            if getattr(value, name) != BEFORE.get((section, name), _default(g)):
+                out[f"{section}.{name}"] = _plain(getattr(value, name))
     for f in dataclasses.fields(config):
         value = getattr(config, f.name)
         if f.name in WHOLE or (None, f.name) in mapped:

@@ -1,6 +1,7 @@
 """One registry of the kit's swappable components, looked up by name.
 
-A component is a detector, a crop encoder, a world (simulator backend) or a loop response.
+A component is a detector, a crop encoder, a world (simulator backend), a loop response or a
+TeRM reading (how TeRM turns views into beliefs, :mod:`t2nav.memory.readings`).
 Each package registers its own components in one module (``t2nav/<package>/components.py``)
 with :func:`register`, naming the component's factory as a ``"module:attribute"`` string.
 The factory is imported only when :func:`lookup` asks for it, so registering a torch- or
@@ -27,6 +28,7 @@ KINDS = {
     "encoder": "(EncoderConfig) -> Encoder",
     "world": "a World class (its arguments per backend: runs/worlds.py WORLD_FACTORIES)",
     "loop_response": "(NavigatorConfig) -> LoopResponse",
+    "term_reading": "(TeRMConfig) -> TeRMReading",
 }
 
 

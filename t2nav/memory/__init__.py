@@ -7,7 +7,9 @@
   :class:`~t2nav.memory.window.SnapshotWindow` (storage, tracks, temporal edges) and a
   :class:`~t2nav.memory.dynamics.TrackDynamics` (velocity, prediction, retrieval, instance
   consistency) and forwards their accessors.
-- :mod:`t2nav.memory.beliefs`: the belief rule the agent folds TeRM into (notebook 05).
+- :mod:`t2nav.memory.beliefs`: the belief rule the agent folds TeRM into (notebook 05), read
+  the way ``TeRMConfig.reading`` names (:mod:`t2nav.memory.readings`, :mod:`t2nav.memory.gates`,
+  registered in :mod:`t2nav.memory.components`).
 - :mod:`t2nav.memory.plot`: figures for notebook 01.
 - :mod:`t2nav.memory.config`: :class:`TeRMConfig` and the reasons for the defaults the paper
   leaves unset (alpha, sigma_p, lam, tau).
@@ -15,6 +17,7 @@
 
 from __future__ import annotations
 
+from t2nav.memory import components  # noqa: F401  (registers the TeRM readings)
 from t2nav.memory.config import ASSIGNMENTS, TeRMConfig
 from t2nav.memory.similarity import (
     feature_distances,

@@ -14,6 +14,9 @@ and each gets a per-view match score from :mod:`t2nav.graphs.matching`.
   with its mass decayed by ``gamma ** gap``: the scene graph's merge is the long-range link,
   TeRM's edges the short-range one.
 - **TeRM off** (the baseline, UniGoal-like): the belief is the latest per-view score.
+- **Readings** (issue 27): the rule above is the ``frame_mean`` reading
+  (:mod:`t2nav.memory.readings`), the default; ``TeRMConfig.reading`` selects another
+  registered one, and :meth:`CandidateBeliefs.stop_ok` is its condition on STOP.
 - **Velocity.** ``predicted_xy`` extrapolates ``p + k v`` with TeRM's track velocity (span 5
   snapshots) only when the speed exceeds ``min_speed_m_per_step`` (5 cm per step): in a
   static house depth noise alone gives small non-zero velocities, and extrapolating them
@@ -26,7 +29,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from t2nav.core.registry import lookup
 from t2nav.memory.config import TeRMConfig
+from t2nav.memory.readings import View
 from t2nav.memory.snapshot import make_snapshot
 from t2nav.memory.temporal import TemporalGraphMemory
 
@@ -34,13 +39,17 @@ __all__ = ["CandidateBeliefs"]
 
 
 class CandidateBeliefs:
-    """Per-candidate beliefs, with or without TeRM.
+    """Per-candidate beliefs, with or without TeRM, read the way ``config.reading`` names.
 
     Parameters
     ----------
     use_term : bool
     config : TeRMConfig
     min_speed_m_per_step : float, velocity gate for prediction
+
+    Attributes
+    ----------
+    reading : TeRMReading, the registered reading of ``config.reading`` (TeRM on)
 
     Introduced in notebook 05.
     """
@@ -51,45 +60,74 @@ class CandidateBeliefs:
         self.use_term = bool(use_term)
         self.config = config if config is not None else TeRMConfig()
         self.min_speed = float(min_speed_m_per_step)
+        self.reading = lookup("term_reading", self.config.reading)(self.config)
         self.reset()
 
     def reset(self) -> None:
         """Forget every belief and track (a new episode)."""
         self.memory = TemporalGraphMemory.from_config(self.config) if self.use_term else None
-        self._node: dict[int, tuple[float, float, int]] = {}  # node -> (belief, mass, step)
-        self._track: dict[int, tuple[float, float]] = {}  # TeRM track -> (belief, mass)
+        self.reading.reset(self.memory)
+        self._latest: dict[int, tuple[float, int]] = {}  # TeRM off: node -> (score, step)
+        self._view: dict[int, float] = {}  # node -> its last per-view score
         self._node_track: dict[int, int] = {}
 
     def belief(self, node_id: int, default: float | None = None):
         """Current belief of ``node_id`` in [0, 1], ``default`` if never observed."""
-        v = self._node.get(node_id)
+        if self.use_term:
+            return self.reading.belief(node_id, default)
+        v = self._latest.get(node_id)
         return default if v is None else v[0]
 
     def beliefs(self) -> dict[int, float]:
         """Every observed node's belief."""
-        return {k: v[0] for k, v in self._node.items()}
+        if self.use_term:
+            return self.reading.beliefs()
+        return {k: v[0] for k, v in self._latest.items()}
 
     def mass(self, node_id: int) -> float:
         """Evidence mass carried by ``node_id``'s belief (0 if never observed)."""
-        v = self._node.get(node_id)
-        return 0.0 if v is None else v[1]
+        if self.use_term:
+            return self.reading.mass(node_id)
+        return 1.0 if node_id in self._latest else 0.0
 
-    def update(self, step: int, observations) -> dict[int, float]:
+    def view_score(self, node_id: int, default: float = 0.0) -> float:
+        """The per-view score of ``node_id``'s last observed view (the fresh close score when
+        the navigator judges it), ``default`` if never observed.
+
+        Introduced in notebook 01.
+        """
+        return float(self._view.get(node_id, default))
+
+    def stop_ok(self, node_id: int, close_score: float, threshold: float) -> bool:
+        """The reading's condition on STOP at ``node_id`` beside ``belief >= threshold``
+        (always True without TeRM and for frame_mean).
+
+        Introduced in notebook 01.
+        """
+        if not self.use_term:
+            return True
+        return bool(self.reading.stop_ok(node_id, close_score, threshold))
+
+    def update(self, step: int, observations, camera_xy=None) -> dict[int, float]:
         """Fold one step's per-view scores in.
 
         Parameters
         ----------
         step : int
         observations : list of (node_id, position (3,), feature (d,) or None, label, score)
+        camera_xy : (2,) float array or None, the camera's position, metres (the readings
+            that count distinct views read it; frame_mean does not)
 
         Returns
         -------
         dict node_id -> belief for the observed nodes.
         """
         out: dict[int, float] = {}
+        for nid, _, _, _, s in observations:
+            self._view[nid] = float(s)
         if not self.use_term:
             for nid, _, _, _, s in observations:
-                self._node[nid] = (float(s), 1.0, step)
+                self._latest[nid] = (float(s), step)
                 out[nid] = float(s)
             return out
         obs = [o for o in observations if o[2] is not None]
@@ -108,25 +146,12 @@ class CandidateBeliefs:
                 tracks[o[0]] = int(res["track"][j])
                 p = int(res["prev"][j])
                 links[o[0]] = wmap.get((p, j), 0.0) if p >= 0 else -1.0
-        gamma = self.config.gamma
-        for nid, _, _, _, s in observations:
-            s = float(s)
-            w = links.get(nid, -1.0)
+        for nid, pos, feat, label, s in observations:
             tid = tracks.get(nid)
-            if tid is not None and w >= 0.0 and tid in self._track:
-                b0, m0 = self._track[tid]
-                m = w * m0
-            elif nid in self._node:
-                b0, m0, last = self._node[nid]
-                m = m0 * gamma ** max(step - last, 1)
-            else:
-                b0, m = 0.0, 0.0
-            b = (m * b0 + s) / (m + 1.0)
-            self._node[nid] = (b, m + 1.0, step)
+            view = View(nid, pos, feat, label, float(s), links.get(nid, -1.0), tid, camera_xy)
+            out[nid] = self.reading.fold(step, view)
             if tid is not None:
-                self._track[tid] = (b, m + 1.0)
                 self._node_track[nid] = tid
-            out[nid] = b
         return out
 
     def decision_scores(self, scores: dict[int, float]) -> dict[int, float]:

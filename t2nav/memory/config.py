@@ -22,12 +22,20 @@ paper; the kit's values and their reasons:
 - ``assignment = "similarity"``: tracks come from the one-to-one assignment that maximises
   the summed similarity over the temporal edges (the kit's choice; the paper does not say);
   ``"joint"`` maximises ``sim * exp(-lam * Delta)`` so appearance also breaks ties.
+- ``reading = "frame_mean"``: how beliefs are read from views (:mod:`t2nav.memory.readings`,
+  :mod:`t2nav.memory.gates`); the default is today's arithmetic. The view_evidence distances
+  (1 m, 30 deg) are about four forward steps and one turn's worth of bearing; the gate and twin
+  values are starting points (``approach_score``'s 0.2 for agreeing; 0.4 just under the verify
+  thresholds 0.475 / 0.525 for a high rival). None is tuned: :data:`READING_GRIDS` states the
+  grid the study runs on train.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+from t2nav.core.registry import names
 
 #: Assignment scores :class:`t2nav.memory.TemporalGraphMemory` accepts.
 ASSIGNMENTS = ("similarity", "joint")
@@ -50,3 +58,62 @@ class TeRMConfig:
     tau: float = 0.6  # design: minimum similarity for a temporal edge, in [0, 1]
     normalize_features: bool = True  # design: L2-normalise node features before Delta_ij
     assignment: str = "similarity"  # design: track assignment score, one of ASSIGNMENTS
+    # --- the reading (issue 27; t2nav.memory.readings, t2nav.memory.gates)
+    reading: str = "frame_mean"  # design: a registered term_reading; frame_mean is today's
+    view_move_m: float = 1.0  # design: view_evidence: a view counts once the camera moved this
+    view_turn_deg: float = 30.0  # design: ... or its bearing from the object turned this, deg
+    gate_views: int = 2  # design: multiview_gate: k distinct linked views must agree
+    gate_agree_score: float = 0.2  # design: a view agrees at or above this per-view score
+    twin_high_score: float = 0.4  # design: twin_aware: a rival track scoring this is high
+    twin_margin: float = 0.1  # design: the close score must beat a high rival by this
+
+    def __post_init__(self) -> None:
+        known = names("term_reading")
+        if self.reading not in known:
+            raise ValueError(f"TeRMConfig.reading must be one of {known}, got {self.reading!r}")
+        for name in ("view_move_m", "view_turn_deg", "twin_margin"):
+            value = getattr(self, name)
+            if not value >= 0:
+                raise ValueError(f"TeRMConfig.{name} must be >= 0, got {value!r}")
+        if isinstance(self.gate_views, bool) or int(self.gate_views) < 1:
+            raise ValueError(f"TeRMConfig.gate_views must be >= 1, got {self.gate_views!r}")
+
+
+#: TeRM's own parameters the paper leaves unset (or, for gamma, sets): the study calibrates
+#: them on train for each reading (issue 27 part 3). Values are today's defaults.
+CALIBRATE = ("tau", "lam", "alpha", "sigma_p_m")
+
+#: The stated grid per reading (``term.`` field -> values), to run on train only; nothing here
+#: has run. Each grid keeps the defaults among its values. alpha stays at 0.5: the agent feeds
+#: TeRM goal-label candidates only, where alpha acts only with tau and sigma_p, through the link
+#: radius ``sigma_p ln((1 - alpha) / (tau - alpha))`` (:func:`t2nav.memory.link_radius`), which
+#: the tau and sigma_p axes already span.
+READING_GRIDS = {
+    "frame_mean": {
+        "tau": (0.5, 0.6, 0.7),
+        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
+        "alpha": (0.5,),
+        "sigma_p_m": (0.25, 0.5, 1.0),
+    },
+    "view_evidence": {
+        "tau": (0.5, 0.6, 0.7),
+        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
+        "alpha": (0.5,),
+        "sigma_p_m": (0.25, 0.5, 1.0),
+        "view_move_m": (0.5, 1.0, 2.0),
+    },
+    "multiview_gate": {
+        "tau": (0.6,),
+        "lam": (2.0 * math.log(2.0),),
+        "sigma_p_m": (0.5, 1.0),
+        "gate_views": (2, 3),
+        "gate_agree_score": (0.2, 0.35),
+    },
+    "twin_aware": {
+        "tau": (0.6,),
+        "lam": (2.0 * math.log(2.0),),
+        "sigma_p_m": (0.5, 1.0),
+        "twin_high_score": (0.3, 0.4, 0.5),
+        "twin_margin": (0.05, 0.1, 0.2),
+    },
+}

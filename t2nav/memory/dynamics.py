@@ -13,7 +13,8 @@ stored tracks into the paper's outputs (section 4.2, "Velocity Estimations");
   since two chairs do not share a velocity.
 - **Prediction.** ``p + k * v`` for the nodes of the newest snapshot; nodes without a velocity
   (new tracks) stay where they are.
-- **Retrieval.** Every ``(t, p)`` of a label in a time window.
+- **Retrieval.** Every ``(t, p)`` of a label in a time window; by track, the newest
+  observation of each track of a label (:meth:`TrackDynamics.retrieve_tracks`).
 - **Consistency (the agent's instance score).** The decayed, accumulated evidence of a track:
   ``sum over the track's assigned edges of gamma^age * w``, where ``age`` is the age of the
   edge's newer snapshot and ``w`` already carries one ``gamma``. A track seen once scores 0;
@@ -119,6 +120,27 @@ class TrackDynamics:
             if lo <= s.t <= hi and len(s.nodes):
                 for i in np.flatnonzero(s.labels == label):
                     out.append((s.t, s.pos[i].copy()))
+        return out
+
+    def retrieve_tracks(self, label, t_min=None, t_max=None) -> dict[int, tuple[float, object]]:
+        """Retrieval by track: ``{track id: (t, id)}`` of the newest observation with
+        ``t_min <= t <= t_max`` of every track of ``label`` (None bounds are open); ``id`` is
+        the node's ``det_id`` (:func:`t2nav.memory.make_snapshot`; the agent passes
+        scene-graph node ids), else its key.
+
+        The track-level form of :meth:`retrieve` (the paper's temporal context retrieval), which
+        the ``twin_aware`` reading reads (:mod:`t2nav.memory.gates`).
+        """
+        lo = -math.inf if t_min is None else float(t_min)
+        hi = math.inf if t_max is None else float(t_max)
+        if lo > hi:
+            raise ValueError(f"t_min must be <= t_max, got t_min={t_min!r}, t_max={t_max!r}")
+        out: dict[int, tuple[float, object]] = {}
+        for s in self.window.snaps:
+            if lo <= s.t <= hi and len(s.nodes):
+                for i in np.flatnonzero(s.labels == label):
+                    key = s.nodes[i]
+                    out[int(s.track[i])] = (s.t, s.graph.nodes[key].get("det_id", key))
         return out
 
     def consistency(self, track, normalize: bool = False) -> float:

@@ -295,6 +295,10 @@ class TemporalGraphMemory:
         """All ``(t, p)`` of ``label`` with ``t_min <= t <= t_max``; see :class:`TrackDynamics`."""
         return self.dynamics.retrieve(label, t_min=t_min, t_max=t_max)
 
+    def retrieve_tracks(self, label, t_min=None, t_max=None) -> dict[int, tuple[float, Any]]:
+        """``{track: (t, det_id)}`` of each track of ``label``; see :class:`TrackDynamics`."""
+        return self.dynamics.retrieve_tracks(label, t_min=t_min, t_max=t_max)
+
     def consistency(self, track, normalize: bool = False) -> float:
         """Decayed evidence ``sum gamma^age * w`` of a track; see :class:`TrackDynamics`."""
         return self.dynamics.consistency(track, normalize=normalize)

@@ -17,7 +17,9 @@ Decision rules (documented choices)
 - **Verify and stop** (:mod:`t2nav.navigation.verification`): within ``stop_distance_m`` of
   the target and seeing it, turn to frame it (bounded), have the framed view re-encoded
   (:meth:`Navigator.verification_view`, called by the agent before matching) and STOP if the
-  re-encoded decision score is >= ``verify_threshold()``, otherwise reject it and go on. Within
+  re-encoded decision score is >= ``verify_threshold()`` (and TeRM's reading allows it:
+  :meth:`t2nav.memory.beliefs.CandidateBeliefs.stop_ok`, always for the default
+  ``frame_mean``), otherwise reject it and go on. Within
   range but not in view: turn toward it (at most one full turn). A target not reached within
   ``approach_budget_steps`` is rejected.
 - **Final guess**: when no frontier is left, or ``final_guess_frac`` (80%) of the step budget
@@ -224,7 +226,10 @@ class Navigator:
             turn = self.verifier.next_turn(node, self.sg.frame_hw[1])
             if self.verifier.was_viewed(self.target, step):
                 score = float(scores.get(self.target, 0.0))
-                check, kind = self.verifier.judge(step, self.target, score, self.final_guess)
+                gate = self._term_stop_ok(score)
+                check, kind = self.verifier.judge(
+                    step, self.target, score, self.final_guess, gate=gate
+                )
                 if kind is not None:
                     return Decision(Action.STOP, goal_xy, check, stop_kind=kind), check
                 self.reject_scores[self.target] = score
@@ -247,6 +252,13 @@ class Navigator:
             return None, check
         action = self._go(approach_ring(goal_xy), ("target", self.target), pose, step)
         return Decision(action, goal_xy, check), check
+
+    def _term_stop_ok(self, score: float) -> bool:
+        """TeRM's reading's condition on STOP at the target (issue 27): its fresh close score
+        (this step's re-encoded view) against the verify threshold. Always True for
+        ``frame_mean`` and without TeRM, so the default agent's actions are today's."""
+        close = self.beliefs.view_score(self.target, score)
+        return self.beliefs.stop_ok(self.target, close, self.verifier.verify_score)
 
     def _drop_target(self) -> None:
         self.rejected.add(self.target)

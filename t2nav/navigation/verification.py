@@ -106,9 +106,10 @@ class Verifier:
         return self.viewed == (int(node_id), int(step))
 
     def judge(
-        self, step: int, node_id: int, score: float, final_guess: bool
+        self, step: int, node_id: int, score: float, final_guess: bool, gate: bool = True
     ) -> tuple[Verification, str | None]:
-        """The check of ``node_id`` at ``step`` with its re-encoded decision ``score``.
+        """The check of ``node_id`` at ``step`` with its re-encoded decision ``score``;
+        ``gate`` False (TeRM's reading objects, issue 27) fails a score that passes.
 
         Returns
         -------
@@ -116,7 +117,7 @@ class Verifier:
         (rejected, no STOP).
         """
         self.history.append((int(step), int(node_id), float(score), bool(final_guess)))
-        passed = bool(score >= self.verify_score)
+        passed = bool(score >= self.verify_score) and bool(gate)
         ok = passed or bool(final_guess)
         check = Verification(int(step), int(node_id), round(float(score), 3), ok, bool(final_guess))
         kind = ("verified" if passed else "final_guess") if ok else None

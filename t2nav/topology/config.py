@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-#: Trajectory modes of :class:`t2nav.topology.LoopDetector`.
-MODES = ("cumulative", "window")
+#: Trajectory modes of :class:`t2nav.topology.LoopDetector`: ``cumulative`` (Algorithm 1 as
+#: written, the shipped lines'), ``window`` (the authors' code) and ``segments`` (issue 27: the
+#: last ``segment_poses`` poses against stored segments that end before the current one begins).
+MODES = ("cumulative", "window", "segments")
 #: Point-set reductions for the cumulative mode.
 REDUCTIONS = ("none", "epsnet")
 
@@ -36,8 +38,9 @@ class TSLCConfig:
     landscape_layers: int = 3  # design: k in lambda_1..lambda_k
     landscape_t_min_m: float = 0.0  # design: landscape domain [t_min, eps_max_m]
     landscape_resolution: int = 100  # design: grid of the stored landscape (display only)
-    mode: str = "cumulative"  # paper: "cumulative" (Algorithm 1) or "window" (authors' code)
+    mode: str = "cumulative"  # paper: "cumulative" (Algorithm 1), "window" or "segments" (MODES)
     window_poses: int = 30  # design: W, the window mode's number of recent poses
+    segment_poses: int = 60  # design: the segments mode's stretch (stride: interval_steps)
     min_features: int = 1  # design: points needed in BOTH the current and the stored PD1
     exclude_recent_signatures: int = 3  # design: never match the last few stored signatures
     reduction: str = "none"  # design: "none" (exact) or "epsnet" (cumulative mode only)
@@ -58,7 +61,8 @@ class TSLCConfig:
             value = getattr(self, name)
             if not value > 0:
                 raise ValueError(f"TSLCConfig.{name} must be > 0, got {value!r}")
-        for name in ("interval_steps", "landscape_layers", "landscape_resolution", "window_poses"):
+        counts = ("interval_steps", "landscape_layers", "landscape_resolution", "window_poses")
+        for name in counts + ("segment_poses",):
             value = getattr(self, name)
             if int(value) < 1:
                 raise ValueError(f"TSLCConfig.{name} must be >= 1, got {value!r}")

@@ -23,6 +23,11 @@ Choices
   at step 10 was "recognised" 2.7 m away at t = 80, 90, 100 (notebook 05's old run, d = 0.194,
   confidence 0.9075). ``min_features=0, exclude_recent_signatures=0`` is the literal
   algorithm (tested to fire on a straight corridor).
+- ``mode = "segments"`` (issue 27) adds the non-overlap rule: the current stretch (the last
+  ``segment_poses`` poses) is compared only with stored stretches that end before it begins,
+  the paper's "current trajectory segments" against "historical segments". Cumulative mode
+  stays (the shipped lines ran it); its detections mostly mean "the diagram has not changed
+  since the previous signature" (:mod:`t2nav.topology.diagnostics` measures that).
 - R_search (not given by the paper) is 3 m, distances are measured between the (x, y) of the
   current pose and the pose at which a signature was stored.
 - ``confidence`` is exp(-d_min / theta_W) for a detection and 0.0 otherwise (Algorithm 1 also
@@ -81,6 +86,8 @@ class Signature:
     step : int
     w2_norm, landscape_norm : float
         Distances to the empty diagram / zero landscape, metres and metres^(3/2).
+    first, last : int
+        Pose indices of the stretch the diagram was computed from (-1: not recorded).
 
     Introduced in notebook 03.
     """
@@ -91,6 +98,8 @@ class Signature:
     step: int
     w2_norm: float
     landscape_norm: float
+    first: int = -1
+    last: int = -1
 
 
 class LoopDetector:
@@ -129,6 +138,7 @@ class LoopDetector:
         self._nw = np.empty(0)
         self._size = np.empty(0, dtype=int)
         self._one = np.empty((0, 2))
+        self._last = np.empty(0, dtype=int)
         self._counts = {"signatures": 0, "candidates": 0, "exact_w2": 0}
         self.history: list[tuple[int, np.ndarray, LoopResult]] = []
 
@@ -151,13 +161,15 @@ class LoopDetector:
         """Filtered PD1 of (m, 3) embedded points with this detector's settings."""
         return pd1(points, max_edge=self.config.eps_max_m, tau_p=self.config.tau_p)
 
-    def make_signature(self, diagram, position, step: int = -1) -> Signature:
-        """Wrap a filtered PD1 as a :class:`Signature` (exact landscape and both norms)."""
+    def make_signature(self, diagram, position, step: int = -1, span=(-1, -1)) -> Signature:
+        """Wrap a filtered PD1 as a :class:`Signature` (exact landscape and both norms);
+        ``span`` is the (first, last) pose indices it was computed from."""
         cfg = self.config
         dgm = np.asarray(diagram, dtype=float).reshape(-1, 2)
         lam = pl_landscape(dgm, cfg.landscape_layers, cfg.landscape_t_min_m, cfg.eps_max_m)
         pos = np.asarray(position, dtype=float).reshape(2)
-        return Signature(dgm, lam, pos, int(step), diagram_norm(dgm), lam.norm)
+        first, last = (int(v) for v in span)
+        return Signature(dgm, lam, pos, int(step), diagram_norm(dgm), lam.norm, first, last)
 
     def add_signature(self, signature: Signature) -> None:
         """Store a signature (``update`` does this itself; useful to seed a memory)."""
@@ -166,6 +178,7 @@ class LoopDetector:
         self._nw = np.append(self._nw, signature.w2_norm)
         size = signature.diagram.shape[0]
         self._size = np.append(self._size, size)
+        self._last = np.append(self._last, signature.last)
         one = signature.diagram[0] if size == 1 else np.full(2, np.nan)
         self._one = np.vstack([self._one, one[None, :]])
 
@@ -211,8 +224,10 @@ class LoopDetector:
 
         Candidates are the stored signatures, but the last ``exclude_recent_signatures``,
         within ``r_search_m`` of ``cur`` and with at least ``min_features`` points (as
-        ``cur`` itself must have). All their landscape distances are computed at once
-        (exactly); W2 is solved only where :func:`~t2nav.topology.matching.best_match` needs it.
+        ``cur`` itself must have); in ``segments`` mode also only those whose stretch ended
+        before ``cur``'s began (``last < cur.first``). All their landscape distances are
+        computed at once (exactly); W2 is solved only where
+        :func:`~t2nav.topology.matching.best_match` needs it.
         """
         cfg = self.config
         n_old = len(self.signatures) - cfg.exclude_recent_signatures
@@ -220,6 +235,8 @@ class LoopDetector:
             return np.inf, -1
         d2 = np.sum((self._pos[:n_old] - cur.position) ** 2, axis=1)
         ok = (d2 <= cfg.r_search_m**2) & (self._size[:n_old] >= cfg.min_features)
+        if cfg.mode == "segments":  # only stretches that end before this one begins
+            ok &= self._last[:n_old] < cur.first
         cand = np.flatnonzero(ok)
         self._counts["candidates"] += int(cand.size)
         if cand.size == 0:
@@ -263,7 +280,7 @@ class LoopDetector:
             return NO_LOOP
         cfg = self.config
         dgm = self.diagram(self.trajectory.points())
-        cur = self.make_signature(dgm, self.trajectory.position, due)
+        cur = self.make_signature(dgm, self.trajectory.position, due, self.trajectory.span())
         self._counts["signatures"] += 1
         d_min, j = self.match(cur)
         self.add_signature(cur)

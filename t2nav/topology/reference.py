@@ -74,14 +74,15 @@ class PaperStyleLoopDetector(LoopDetector):
     def diagram(self, points: np.ndarray) -> np.ndarray:
         return pd1_simplex_tree(points, max_edge=self.config.eps_max_m, tau_p=self.config.tau_p)
 
-    def make_signature(self, diagram, position, step: int = -1) -> Signature:
+    def make_signature(self, diagram, position, step: int = -1, span=(-1, -1)) -> Signature:
         cfg = self.config
         dgm = np.asarray(diagram, dtype=float).reshape(-1, 2)
         vec = gudhi_landscape(
             dgm, cfg.landscape_layers, cfg.landscape_t_min_m, cfg.eps_max_m, self.resolution
         )
         pos = np.asarray(position, dtype=float).reshape(2)
-        return Signature(dgm, vec, pos, int(step), 0.0, 0.0)
+        first, last = (int(v) for v in span)
+        return Signature(dgm, vec, pos, int(step), 0.0, 0.0, first, last)
 
     def landscape_terms(self, cur: Signature, others):
         l2 = [np.sqrt(np.sum(self._weights * (cur.landscape - o.landscape) ** 2)) for o in others]

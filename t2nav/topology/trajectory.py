@@ -13,6 +13,11 @@ Choices
   is written; a stored signature is the diagram of the trajectory up to that time.
   ``window``: it reads the last ``window_poses`` poses, as the authors' code does (30), so it
   compares recent segments with earlier segments and only sees loops closed inside a window.
+  ``segments`` (issue 27): it reads the last ``segment_poses`` poses, and the detector compares
+  it only with stored segments that END BEFORE it begins (:meth:`TrajectoryBuffer.span`), so a
+  detection means that this stretch resembles an earlier, disjoint stretch. A cumulative
+  diagram, by contrast, contains its previous one: when the last 10 steps added no cycle the
+  two diagrams are equal and match at distance 0 (notebook 03).
 - ``reduction="epsnet"`` (cumulative mode only) replaces the poses by a greedy eps-net in the
   embedded space (:class:`t2nav.topology.embedding.EpsNet`), built incrementally (radius
   ``epsnet_radius_m``; when the net would exceed ``epsnet_cap`` points the radius is
@@ -119,11 +124,21 @@ class TrajectoryBuffer:
             return None
         return step
 
+    def span(self) -> tuple[int, int]:
+        """(first, last) pose indices of the stretch the next signature reads."""
+        cfg = self.config
+        first = 0
+        if cfg.mode == "window":
+            first = max(0, self._n - cfg.window_poses)
+        elif cfg.mode == "segments":
+            first = max(0, self._n - cfg.segment_poses)
+        return first, self._n - 1
+
     def points(self) -> np.ndarray:
         """(m, 3) embedded points the next signature reads (mode and reduction applied)."""
-        cfg = self.config
-        if cfg.mode == "window":
-            return self._z[max(0, self._n - cfg.window_poses) : self._n]
+        if self.config.mode in ("window", "segments"):
+            first, last = self.span()
+            return self._z[first : last + 1]
         if self.net is not None:
             return self._z[self.net.indices]
         return self._z[: self._n]
