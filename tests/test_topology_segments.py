@@ -9,36 +9,31 @@ import pytest
 from t2nav.core.record import LoopEvent
 from t2nav.topology import TSLCConfig
 from t2nav.topology.diagnostics import detection_diagnostics, history_detections, replay
+from t2nav.topology.synthetic import block_trajectory
 
 SIDE, STEP = 2.5, 0.25  # a 2.5 m square block: one lap is 40 steps of 0.25 m
 LAP = int(4 * SIDE / STEP)
-
-
-def block_lap() -> np.ndarray:
-    """(40, 3) poses round the block counter-clockwise from (0, 0), heading along each side."""
-    out = []
-    for k in range(LAP):
-        side, d = divmod(k * STEP, SIDE)
-        side = int(side)
-        corner = [(0.0, 0.0), (SIDE, 0.0), (SIDE, SIDE), (0.0, SIDE)][side]
-        heading = side * np.pi / 2
-        out.append((corner[0] + d * np.cos(heading), corner[1] + d * np.sin(heading), heading))
-    return np.array(out)
 
 
 def lap_then_still() -> np.ndarray:
     """One lap, four steps south out of the start corner, then standing still to t = 70."""
     tail = [(0.0, -STEP * (i + 1), -np.pi / 2) for i in range(4)]
     still = [tail[-1]] * (71 - LAP - len(tail))
-    return np.vstack([block_lap(), tail, still])
+    return np.vstack([block_trajectory(1)[:LAP], tail, still])
 
 
 def laps(n: int, noise_m: float = 0.02) -> np.ndarray:
     """``n`` laps round the block and back to the start, positions with seeded noise."""
-    poses = np.vstack([block_lap()] * n + [block_lap()[:1]])
-    rng = np.random.default_rng(0)
-    poses[:, :2] += rng.normal(0.0, noise_m, (poses.shape[0], 2))
-    return poses
+    return block_trajectory(n, noise_m=noise_m, seed=0)
+
+
+def test_block_trajectory_goes_round_and_back():
+    one = block_trajectory(1)
+    assert one.shape == (LAP + 1, 3) and np.allclose(one[0], one[-1])
+    assert np.allclose(one[10], [SIDE, 0.0, np.pi / 2]) and np.allclose(
+        one[30], [0, SIDE, 1.5 * np.pi]
+    )
+    assert np.allclose(np.hypot(*np.diff(one[:, :2], axis=0).T), STEP)
 
 
 GUARDS = dict(min_features=1, exclude_recent_signatures=0)

@@ -55,6 +55,37 @@ def laps_trajectory(
     return _poses_from_path(xy)
 
 
+def block_trajectory(
+    n_laps: int = 1, side_m: float = 2.5, step_m: float = 0.25, noise_m: float = 0.0, seed=0
+) -> np.ndarray:
+    """Poses driving ``n_laps`` times round a square block and back to the start.
+
+    Counter-clockwise from (0, 0), heading along each side; one lap is ``4 side_m / step_m``
+    poses, and the last pose is the start again. ``noise_m`` adds seeded Gaussian noise to the
+    positions.
+
+    Returns
+    -------
+    (n_laps * lap + 1, 3) float array of (x, y, theta), metres and radians.
+
+    Introduced in notebook 03.
+    """
+    lap = int(round(4 * side_m / step_m))
+    corners = [(0.0, 0.0), (side_m, 0.0), (side_m, side_m), (0.0, side_m)]
+    out = []
+    for k in range(lap):
+        side = min(int(k * step_m // side_m), 3)
+        d = k * step_m - side * side_m
+        heading = side * np.pi / 2
+        c = corners[side]
+        out.append((c[0] + d * np.cos(heading), c[1] + d * np.sin(heading), heading))
+    poses = np.array(out * int(n_laps) + out[:1], dtype=float)
+    if noise_m > 0:
+        rng = np.random.default_rng(seed)
+        poses[:, :2] += rng.normal(0.0, noise_m, (poses.shape[0], 2))
+    return poses
+
+
 def straight_trajectory(n: int, step_m: float = 0.25, heading: float = 0.0) -> np.ndarray:
     """(n, 3) poses on a straight line from the origin along ``heading`` radians.
 
