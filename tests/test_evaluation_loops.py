@@ -171,6 +171,33 @@ def test_record_loop_truth_reads_modes_and_matched_steps_from_the_record():
     assert (t.detections_true_strict, t.events_exploring, t.events_detected_exploring) == (1, 1, 1)
 
 
+def test_replayed_loop_truth_scores_another_detector_on_the_same_path():
+    from t2nav.core.record import AgentLog, EpisodeRecord, RunTimings, StepRecord
+    from t2nav.evaluation.metrics.loops import replayed_loop_truth
+    from t2nav.topology.synthetic import block_trajectory
+
+    poses = block_trajectory(4, noise_m=0.02, seed=0)  # four laps round a 2.5 m block
+    n = len(poses)
+    steps = [
+        StepRecord(t, tuple(p), 1, "none", 0.0, None, None, {}, 0, {}, mode="exploring")
+        for t, p in enumerate(poses)
+    ]
+    world = np.column_stack([poses[:, 0], np.zeros(n), poses[:, 1]])  # (x, height, z)
+    world = np.vstack([world, world[-1:]])
+    rec = EpisodeRecord(
+        "e", [1] * n, world, AgentLog({}, 0, {}, steps=steps), RunTimings(0, 0, 0, n, None)
+    )
+    cfg = TSLCConfig(mode="segments", segment_poses=40, min_features=1, exclude_recent_signatures=0)
+    truth, events = replayed_loop_truth(rec, cfg)
+    assert [(e.t, e.matched_step) for e in events][:2] == [(80, 40), (90, 40)]
+    assert truth.detections == len(events) == 9
+    # on repeated laps every step from 36 on revisits, and each window (t - 10, t] passes within
+    # 1 m of the matched place (t = 90 matched step 40, the start corner, passed at 81-84 again)
+    assert truth.revisit_steps[0] == 36
+    assert truth.detections_true_strict == 9
+    assert (truth.events_exploring, truth.events_detected_exploring) == (1, 1)
+
+
 def _sweep_run(pos, matched_k, exploring=True):
     """A replayed calibration run: signatures at steps 0, 10, 20, 30 and 48; the last one
     matches signature ``matched_k`` (distance 0, every other 5)."""

@@ -50,8 +50,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from t2nav.agent.log import loop_event
 from t2nav.core.record import LEGACY_MODE, MODES, EpisodeRecord
 from t2nav.topology.config import TSLCConfig
+from t2nav.topology.diagnostics import replay
 from t2nav.topology.revisits import (
     AWAY_M,
     MIN_GAP_STEPS,
@@ -67,6 +69,7 @@ __all__ = [
     "loop_truth",
     "position_modes",
     "record_loop_truth",
+    "replayed_loop_truth",
     "revisit_steps",
 ]
 
@@ -238,3 +241,26 @@ def record_loop_truth(record: EpisodeRecord, window: int = TSLCConfig.interval_s
         matched_steps=[e.matched_step for e in ev],
         modes=position_modes(record),
     )
+
+
+def replayed_loop_truth(
+    record: EpisodeRecord, tslc: TSLCConfig, window: int = TSLCConfig.interval_steps
+) -> tuple[LoopTruth, list]:
+    """:func:`record_loop_truth` of the detections ``tslc`` makes on this episode's path.
+
+    The record's agent poses (``StepRecord.pose``, one per step) are replayed offline through a
+    detector of configuration ``tslc`` (:func:`t2nav.topology.diagnostics.replay`); the path
+    stays the one the run took, so this scores a detector, not the agent it would drive
+    (issue 27: cumulative against segments detections on the same trajectories).
+
+    Returns
+    -------
+    (LoopTruth, list of LoopEvent): the strict and lenient scores, and the replayed detections.
+
+    Introduced in notebook 03.
+    """
+    poses = np.array([s.pose for s in record.agent.steps], dtype=float).reshape(-1, 3)
+    det = replay(poses, tslc)
+    events = [loop_event(t, res) for t, _, res in det.history if res.detected]
+    agent = dataclasses.replace(record.agent, loop_detections=events)
+    return record_loop_truth(dataclasses.replace(record, agent=agent), window), events
