@@ -84,35 +84,30 @@ class TeRMConfig:
 CALIBRATE = ("tau", "lam", "alpha", "sigma_p_m")
 
 #: The stated grid per reading (``term.`` field -> values), to run on train only; nothing here
-#: has run. Each grid keeps the defaults among its values. alpha stays at 0.5: the agent feeds
-#: TeRM goal-label candidates only, where alpha acts only with tau and sigma_p, through the link
-#: radius ``sigma_p ln((1 - alpha) / (tau - alpha))`` (:func:`t2nav.memory.link_radius`), which
-#: the tau and sigma_p axes already span.
+#: has run. Each grid keeps the defaults among its values; sizes 9, 18, 4 and 9. The agent feeds
+#: TeRM goal-label candidates only, where alpha, tau and sigma_p act together through the link
+#: radius ``sigma_p ln((1 - alpha) / (tau - alpha))`` (0.80 m by default,
+#: :func:`t2nav.memory.link_radius`): the sigma_p axis spans it (0.40, 0.80, 1.61 m), so alpha and
+#: tau stay at 0.5 and 0.6 (tau = 0.5 would link every same-label pair, at any distance).
 READING_GRIDS = {
     "frame_mean": {
-        "tau": (0.5, 0.6, 0.7),
-        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
+        "tau": (0.6,),
         "alpha": (0.5,),
+        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
         "sigma_p_m": (0.25, 0.5, 1.0),
     },
     "view_evidence": {
-        "tau": (0.5, 0.6, 0.7),
-        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
+        "tau": (0.6,),
         "alpha": (0.5,),
-        "sigma_p_m": (0.25, 0.5, 1.0),
+        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
+        "sigma_p_m": (0.5, 1.0),
         "view_move_m": (0.5, 1.0, 2.0),
     },
     "multiview_gate": {
-        "tau": (0.6,),
-        "lam": (2.0 * math.log(2.0),),
-        "sigma_p_m": (0.5, 1.0),
         "gate_views": (2, 3),
         "gate_agree_score": (0.2, 0.35),
     },
     "twin_aware": {
-        "tau": (0.6,),
-        "lam": (2.0 * math.log(2.0),),
-        "sigma_p_m": (0.5, 1.0),
         "twin_high_score": (0.3, 0.4, 0.5),
         "twin_margin": (0.05, 0.1, 0.2),
     },
