@@ -9,11 +9,9 @@ Decision rules (documented choices)
 -----------------------------------
 - **Look around first**: one full turn of left turns (12 at 30 deg) before moving, all
   configurations.
-- **Target**: the non-rejected goal-category node with the highest decision score (TeRM:
-  belief; baseline: the current graph's score) if that is >= ``approach_score`` or the node
-  has no feature yet (seen too small to encode: go and look closer); the current
-  target is kept unless another leads it by ``switch_margin``. The sub-goal follows it
-  (approach the target, otherwise frontiers pulled toward the matched evidence).
+- **Target** (:func:`t2nav.navigation.targets.target_choice`): the best non-rejected
+  goal-category node by decision score (TeRM: belief) at >= ``approach_score``, or one not
+  yet encoded; kept unless another leads it by ``switch_margin``.
 - **Verify and stop** (:mod:`t2nav.navigation.verification`): within ``stop_distance_m`` of
   the target and seeing it, turn to frame it (bounded), have the framed view re-encoded
   (:meth:`Navigator.verification_view`, called by the agent before matching) and STOP if the
@@ -29,12 +27,9 @@ Decision rules (documented choices)
   budget cannot. Such stops are counted apart (``stop_kind = "final_guess"``). With the
   switch off (``allow_final_guess = False``, ``AgentConfig.final_guess = "off"``) the phase
   never begins: the agent keeps exploring (or turning in place) until the budget ends.
-- **No frontier** (``no_frontier``, :mod:`t2nav.navigation.fallback`): when the explorer
-  finds no reachable frontier and its planner reaches less than 1 m^2 (enclosed in a gap
-  narrower than the planner's margin), the agent heads for the nearest frontier on a relaxed
-  plan (5 cm cells, only mapped obstacles block); otherwise the final guess begins, and
-  without a guess it heads for a seeded goal sampled on the map.
-  ``"spin"`` (the shipped v3 runs) goes to the final guess at once, or turns in place.
+- **No frontier** (``no_frontier``, :mod:`t2nav.navigation.fallback`): an enclosed agent
+  heads for the nearest frontier on a relaxed plan; otherwise the final guess begins, else a
+  seeded goal sampled on the map. ``"spin"`` (the v3 runs): the guess, or turning in place.
 - **TSLC**: on a detection (:meth:`Navigator.on_loop`) the loop response of
   ``NavigatorConfig.loop_response`` acts (:mod:`t2nav.navigation.loop_responses`: by default
   the matched region is blacklisted in frontier scoring and the frontier re-selected).
@@ -65,7 +60,6 @@ from t2nav.graphs.goal_graph import GoalGraph
 from t2nav.graphs.matching import best_candidate
 from t2nav.graphs.relations import bearing
 from t2nav.graphs.scene_graph import SceneGraph
-from t2nav.graphs.scores import candidate_scores
 from t2nav.mapping.frontiers import Blacklist
 from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.memory.beliefs import CandidateBeliefs
@@ -76,6 +70,7 @@ from t2nav.navigation.exploration import Explorer
 from t2nav.navigation.fallback import NoFrontierFallback
 from t2nav.navigation.loop_memory import LoopContext, LoopMemory
 from t2nav.navigation.planner import Planner
+from t2nav.navigation.targets import final_guess_scores, goal_position, target_choice
 from t2nav.navigation.verification import Verifier
 
 __all__ = ["Navigator"]
@@ -319,7 +314,7 @@ class Navigator:
                 match.evidence_w,
                 self.blacklist,
                 memory=self.loop_memory,
-                goal_xy=self._goal_position(match),
+                goal_xy=goal_position(match, self.rejected, self.sg.nodes),
             ):
                 self.driver.invalidate()  # a new frontier
         if self.final_guess and self.target is not None and guess is not None:
@@ -342,35 +337,26 @@ class Navigator:
         key = ("frontier", (float(frontier[0]), float(frontier[1])))
         return Decision(self._go(frontier[None, :], key, pose, step), frontier, check, guess)
 
-    def _goal_position(self, match) -> np.ndarray | None:
-        """Where the matcher predicts the goal: its best non-rejected candidate, or None."""
-        best = getattr(match, "best", None)
-        if best is None or best in self.rejected or best not in self.sg.nodes:
-            return None
-        return np.asarray(self.sg.nodes[best].position, dtype=float)[:2]
-
     def _choose_target(self, scores, step) -> None:
         cfg = self.config
-        ok = {
-            k: v
-            for k, v in scores.items()
-            if k not in self.rejected
-            and (v >= cfg.approach_score or self.sg.nodes[k].feature is None)
-        }
-        if self.target is not None and self.target in ok:
-            best = best_candidate(ok)
-            if best != self.target and ok[best] >= ok[self.target] + cfg.switch_margin:
-                self.target, self.target_since = best, step
-                self.verifier.new_target()
-            return
-        if self.final_guess and self.target is not None:
-            return
-        if ok:
-            self.target = best_candidate(ok)
+        what, node = target_choice(
+            scores,
+            self.rejected,
+            self.sg.nodes,
+            cfg.approach_score,
+            cfg.switch_margin,
+            self.target,
+            self.final_guess,
+        )
+        if what == "switch":
+            self.target, self.target_since = node, step
+            self.verifier.new_target()
+        elif what == "new":
+            self.target = node
             self.target_since = step
             self.turns_to_find = 0
             self.verifier.new_target()
-        else:
+        elif what == "none":
             self.target = None
 
     def _final_guess(self, pose, step) -> int | None:
@@ -378,16 +364,18 @@ class Navigator:
 
         Used when no frontier is left or ``final_guess_frac`` of the step budget is spent.
         """
-        if self.goal_graph.label is None:
+        best = final_guess_scores(
+            self.goal_graph,
+            self.sg,
+            self.occ,
+            pose,
+            self.matching,
+            self.reject_scores,
+            self.beliefs,
+            self.score_filter,
+        )
+        if not best:
             return None
-        all_scores = candidate_scores(self.goal_graph, self.sg, self.occ, pose, (), self.matching)
-        if not all_scores:
-            return None
-        best = {k: max(v[0], self.reject_scores.get(k, 0.0)) for k, v in all_scores.items()}
-        if self.beliefs.use_term:
-            best = {k: max(v, self.beliefs.belief(k, 0.0)) for k, v in best.items()}
-        if self.score_filter is not None:
-            best = self.score_filter(best)
         self.final_guess = True
         self.target = best_candidate(best)
         self.rejected.discard(self.target)
