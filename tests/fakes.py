@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from t2nav.core.contracts import Action, GoalImage, Observation
+from t2nav.agent.episode import observe, open_truth_channel
+from t2nav.core.contracts import Action, WorldGoal, WorldObservation
 from t2nav.core.record import MODES, AgentLog, EpisodeRecord, LoopEvent, RunTimings
 from t2nav.mapping.occupancy import OccupancyMap
 
@@ -78,7 +79,7 @@ class FakeWorld:
     def scorer_ids(self) -> np.ndarray:
         return np.zeros((4, 4), np.int32)
 
-    def _obs(self) -> Observation:
+    def _obs(self) -> WorldObservation:
         c, s = math.cos(self._yaw0), math.sin(self._yaw0)
         d = self._xz - self._xz0
         pose = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], self._yaw - self._yaw0])
@@ -86,8 +87,8 @@ class FakeWorld:
         goal_ep = [c * g[0] + s * g[1], -s * g[0] + c * g[1]]
         zeros = np.zeros((4, 4), np.float32)
         ids = zeros.astype(np.int32) if self.render_ids else None
-        goal = GoalImage(self._img, zeros, ids, 79.0)
-        return Observation(
+        goal = WorldGoal(self._img, zeros, ids, 79.0)
+        return WorldObservation(
             self._img,
             zeros,
             ids,
@@ -98,7 +99,7 @@ class FakeWorld:
             info={"goal_episode_frame": goal_ep},
         )
 
-    def reset(self, episode) -> Observation:
+    def reset(self, episode) -> WorldObservation:
         self._xz0 = np.array([episode.start_position[0], episode.start_position[2]])
         self._xz = self._xz0.copy()
         self._yaw0 = self._yaw = float(episode.start_yaw)
@@ -107,7 +108,7 @@ class FakeWorld:
         self._over = False
         return self._obs()
 
-    def step(self, action: int) -> Observation:
+    def step(self, action: int) -> WorldObservation:
         if self._over:
             raise RuntimeError("episode is over")
         if self.step_sleep_s:
@@ -147,14 +148,25 @@ class ScriptedAgent:
     """A seeded random prefix of 0-6 actions, then turn to the goal, walk, STOP.
 
     With probability 1/4 (seeded) it stops 0.5 m short, so some episodes fail at 0.1 m and
-    1.0 m thresholds differ.
+    1.0 m thresholds differ. It cheats on purpose: it reads the goal from the fake world's
+    ``info``, which it gets through a :class:`~t2nav.core.oracle.TruthChannel`
+    (``reads_ids = True``), the same way the oracle detector gets the world's truth.
     """
+
+    reads_ids = True
 
     def __init__(self, agent_config=None, world_config=None):
         self.config = agent_config
+        self.truth = None
+
+    def open_truth(self, channel) -> None:
+        self.truth = channel
+
+    def _goal(self, observation):
+        return self.truth.current(observation.step).info["goal_episode_frame"]
 
     def reset(self, observation, seed: int = 0) -> None:
-        g = observation.info["goal_episode_frame"]
+        g = self._goal(observation)
         h = int(abs(g[0] * 1000)) % 1000
         self.rng = np.random.default_rng([seed, h])
         self.prefix = list(self.rng.integers(1, 4, size=int(self.rng.integers(0, 7))))
@@ -167,7 +179,7 @@ class ScriptedAgent:
         if self.prefix:
             return int(self.prefix.pop(0))
         x, y, th = observation.pose
-        g = observation.info["goal_episode_frame"]
+        g = self._goal(observation)
         dx, dy = g[0] - x, g[1] - y
         if math.hypot(dx, dy) < self.stop_radius:
             return int(Action.STOP)
@@ -189,14 +201,16 @@ def scripted_agent(agent_config, world_config) -> ScriptedAgent:
 
 
 def scripted_run_episode(world, episode, agent, seed: int = 0) -> EpisodeRecord:
-    """The plain observe-act loop (stands in for t2nav.agent.episode.run_episode)."""
-    obs = world.reset(episode)
-    agent.reset(obs, seed=seed)
+    """The plain observe-act loop (stands in for t2nav.agent.episode.run_episode), with the
+    same division of each world frame into the agent's observation and the truth channel."""
+    channel = open_truth_channel(agent)
+    frame = world.reset(episode)
+    agent.reset(observe(frame, channel), seed=seed)
     positions = [world.agent_position()]
     actions = []
     while not world.episode_over:
-        a = agent.act(obs)
-        obs = world.step(a)
+        a = agent.act(observe(frame, channel))
+        frame = world.step(a)
         actions.append(int(a))
         positions.append(world.agent_position())
     timings = RunTimings(world_s=0.0, agent_s=0.0, reset_s=0.0, steps=len(actions),

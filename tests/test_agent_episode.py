@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from t2nav.agent import ABLATIONS, Agent, AgentConfig, T2NavAgent, run_episode
+from t2nav.agent.episode import observe, open_truth_channel
 from t2nav.agent.log import STEP_PARTS
 from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.metrics import episode as M
@@ -90,10 +91,29 @@ def test_permuting_world_ids_gives_identical_actions():
 
 def test_reset_needs_the_category_table():
     ag, world, eps = agent("baseline")
-    obs = world.reset(eps[0])
-    obs.categories = {}
-    with pytest.raises(ValueError, match="observation.categories"):
+    channel = open_truth_channel(ag)
+    frame = world.reset(eps[0])
+    frame.categories = {}
+    with pytest.raises(ValueError, match="the truth's categories"):
+        ag.reset(observe(frame, channel))
+
+
+def test_the_oracle_agent_takes_truth_from_its_channel_only():
+    ag, world, eps = agent("baseline")
+    frame = world.reset(eps[0])
+    with pytest.raises(ValueError, match="expected the agent's Observation"):
+        ag.reset(frame)  # a world frame (truth included) is refused
+    with pytest.raises(ValueError, match="no TruthChannel is open"):
+        ag.reset(observe(frame, None))
+    channel = open_truth_channel(ag)
+    assert ag.truth is channel
+    obs = observe(frame, channel)
+    channel.step = 3  # truth of another step
+    with pytest.raises(ValueError, match="no truth for step 0"):
         ag.reset(obs)
+    obs = observe(frame, channel)
+    ag.reset(obs)
+    assert ag.detector._cat == {k: v for k, v in frame.categories.items() if k != 0}
 
 
 def test_ci_episodes_in_minihouse():

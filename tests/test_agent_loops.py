@@ -12,6 +12,7 @@ from fakes import room_with_two_openings
 
 from t2nav.agent import AgentConfig, T2NavAgent
 from t2nav.agent.config import AGENT_TSLC
+from t2nav.agent.episode import observe, open_truth_channel
 from t2nav.graphs.config import MatchingConfig
 from t2nav.graphs.matching import MatchResult
 from t2nav.memory.beliefs import CandidateBeliefs
@@ -75,7 +76,7 @@ def agent_on_hand_map(name):
         ),
         world.config,
     )
-    agent.reset(world.reset(eps[0]), seed=0)
+    agent.reset(observe(world.reset(eps[0]), open_truth_channel(agent)), seed=0)
     return agent
 
 

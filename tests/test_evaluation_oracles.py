@@ -12,6 +12,7 @@ from fakes import toy_episodes
 from t2nav.agent import AgentConfig, T2NavAgent, run_episode
 from t2nav.agent.config import config_name, parse_config_name
 from t2nav.agent.oracles import AgentOracle, best_iou
+from t2nav.core.contracts import Observation
 from t2nav.core.oracle import OracleChannel
 from t2nav.core.record import MODES, StepRecord
 from t2nav.evaluation.reporting.headroom import HEADROOM_CONFIGS, failure_breakdown
@@ -132,11 +133,11 @@ def test_online_revisits_are_the_offline_ones():
 
 
 class _Recorder(T2NavAgent):
-    """The agent, keeping what each observation showed it."""
+    """The agent, keeping the type of every observation it was given."""
 
     def act(self, observation):
         self.seen = getattr(self, "seen", [])
-        self.seen.append((observation.instance_ids is None, observation.goal.instance_ids))
+        self.seen.append(type(observation))
         return super().act(observation)
 
 
@@ -186,12 +187,13 @@ def test_learned_agent_sees_no_ids_and_acts_the_same_with_the_id_pass_rendered()
         "baseline+rec_oracle", "embedded", "ci", 0, {"max_steps": 60}, perception="learned"
     )
     ids_world = rec_job.make_world()  # render_ids True
-    channel = OracleChannel()  # carries nothing: the wrapper only strips the id pass
+    channel = OracleChannel()  # carries nothing: the frames keep their id pass (the truth)
     b_agent = _Recorder(job.agent_config, job.world_config)
-    b = run_episode(OracleWorld(ids_world, channel, ep.goal_object_id, True), ep, b_agent)
+    b = run_episode(OracleWorld(ids_world, channel, ep.goal_object_id), ep, b_agent)
     assert a.actions == b.actions and np.array_equal(a.positions, b.positions)
     assert b_agent.channel is None
     o_agent = _Recorder(rec_job.agent_config, rec_job.world_config)
     rec_job.episode_fn(rec_job.make_world(), ep, o_agent)
-    assert all(no_ids and goal_ids is None for no_ids, goal_ids in o_agent.seen)
+    assert o_agent.seen and set(o_agent.seen) == {Observation}  # no field for ids
+    assert o_agent.truth is None and b_agent.truth is None  # no truth channel either
     assert o_agent.channel is not None and o_agent.channel.goal_mask is not None

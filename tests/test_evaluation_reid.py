@@ -165,7 +165,8 @@ def test_baseline_scores_the_true_instance_with_the_oracle(ci_world):
     from t2nav.core.contracts import GoalImage
     from t2nav.graphs.goal_graph import build_goal_graph
 
-    gg = build_goal_graph(GoalImage(im.goal_rgb, im.goal_depth, gids, ig.hfov), det, enc)
+    goal = GoalImage(im.goal_rgb, ig.hfov)
+    gg = build_goal_graph(goal, det, enc, depth=im.goal_depth, instance_ids=gids)
     assert gg.label == world.load_scene(pair.scene_id).object(pair.goal_object_id)["category"]
 
     class WithIds:  # the oracle reads the view's id pass

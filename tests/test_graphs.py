@@ -97,21 +97,20 @@ def goal_image():
     ids[10:18, 60:70] = 7  # lamp, right and above
     rgb = np.full((H, W, 3), 150, np.uint8)
     rgb[ids == 5] = (30, 60, 200)
-    return GoalImage(rgb, np.full((H, W), 2.0, np.float32), ids, 90.0)
+    return GoalImage(rgb, 90.0), ids
 
 
 def test_goal_graph_from_image():
     det = OracleDetector({5: "chair", 6: "table", 7: "lamp"})
-    gg = build_goal_graph(goal_image(), det, HistogramEncoder())
+    goal, ids = goal_image()
+    gg = build_goal_graph(goal, det, HistogramEncoder(), instance_ids=ids)
     assert gg.label == "chair"
     assert gg.feature is not None and gg.feature.shape == (24,)
     rel = {c.label: c.relations for c in gg.context}
     assert "left_of" in rel["table"] and "near" in rel["table"]
     assert "right_of" in rel["lamp"]
     assert ("table", "left_of", "chair") in gg.edges()
-    empty = build_goal_graph(
-        GoalImage(goal_image().rgb, goal_image().depth, np.zeros((H, W), np.int32), 90.0), det
-    )
+    empty = build_goal_graph(goal, det, instance_ids=np.zeros((H, W), np.int32))
     assert empty.central is None and empty.label is None
 
 

@@ -9,7 +9,10 @@ is targeted (:meth:`T2NavAgent.perceives`). The four ablations run this same cod
 ``use_term`` and ``use_tslc`` only switch the belief rule and the loop detector. The
 component oracles of the headroom runs (``recognition`` / ``loops`` = ``"oracle"``) read the
 evaluation's :class:`t2nav.core.oracle.OracleChannel` through :mod:`t2nav.agent.oracles`; no
-other configuration can open it (:meth:`T2NavAgent.open_oracle`).
+other configuration can open it (:meth:`T2NavAgent.open_oracle`). The agent's
+:class:`~t2nav.core.contracts.Observation` carries no world truth; only an agent whose detector
+reads ids (the oracle detector) accepts the :class:`t2nav.core.oracle.TruthChannel` through
+which the episode loop hands it the id pass and the category table (:meth:`T2NavAgent.open_truth`).
 
 The decision rules live in :class:`t2nav.navigation.navigator.Navigator`; the log is a typed
 :class:`t2nav.core.record.AgentLog` (:mod:`t2nav.agent.log`).
@@ -26,9 +29,9 @@ import numpy as np
 from t2nav.agent.config import AgentConfig
 from t2nav.agent.log import STEP_PARTS, TIMING_PARTS, loop_event, new_log, step_record
 from t2nav.agent.oracles import AgentOracle
-from t2nav.core.contracts import Action, Observation
+from t2nav.core.contracts import Action, Observation, Truth
 from t2nav.core.frames import intrinsics_for
-from t2nav.core.oracle import OracleChannel
+from t2nav.core.oracle import OracleChannel, TruthChannel
 from t2nav.core.record import AgentLog, LoopEvent
 from t2nav.core.timing import PartTimer
 from t2nav.graphs.goal_graph import build_goal_graph
@@ -56,14 +59,16 @@ class T2NavAgent:
     world_config : WorldConfig, the embodiment (camera, motion, radius, step budget)
     detector : Detector, optional (default :func:`t2nav.perception.detectors.make_detector`
         of ``config.detector``); only a detector whose ``reads_ids`` is True (the oracle) is
-        given the world's id image and category table, any other sees RGB and depth only
+        given the world's id image and category table (through the
+        :class:`~t2nav.core.oracle.TruthChannel`), any other sees RGB and depth only
     encoder : Encoder, optional (default :func:`t2nav.perception.encoders.make_encoder` of
         ``config.encoder``; built once and reused)
 
     Attributes (after :meth:`reset`)
     --------------------------------
     goal_graph, occ, sg, beliefs, loops (LoopDetector or None), navigator, log (AgentLog),
-    oracle (AgentOracle or None: only with an oracle axis and an opened channel)
+    oracle (AgentOracle or None: only with an oracle axis and an opened channel),
+    truth (TruthChannel or None: only for a detector that reads ids)
 
     Introduced in notebook 05.
     """
@@ -98,6 +103,41 @@ class T2NavAgent:
         self.t = 0
         self.channel: OracleChannel | None = None
         self.oracle: AgentOracle | None = None
+        self.truth: TruthChannel | None = None
+
+    def open_truth(self, channel: TruthChannel) -> None:
+        """Accept the episode loop's truth channel (before :meth:`reset`).
+
+        Raises
+        ------
+        ValueError
+            When the detector does not read ids (``reads_ids`` False): learned perception
+            never receives the world's truth.
+        """
+        if not self.reads_ids:
+            raise ValueError(
+                f"T2NavAgent.open_truth: detector {type(self.detector).__name__} does not read "
+                "ids (reads_ids False) and takes no world truth"
+            )
+        if not isinstance(channel, TruthChannel):
+            raise ValueError(f"T2NavAgent.open_truth: expected a TruthChannel, got {channel!r}")
+        self.truth = channel
+
+    def _ids(self, observation: Observation, method: str) -> Truth | None:
+        """This step's truth for an id-reading detector (None for any other)."""
+        if not isinstance(observation, Observation):
+            raise ValueError(
+                f"T2NavAgent.{method}: expected the agent's Observation, got "
+                f"{type(observation).__name__} (t2nav.agent.episode.observe splits a world's)"
+            )
+        if not self.reads_ids:
+            return None
+        if self.truth is None:
+            raise ValueError(
+                f"T2NavAgent.{method}: detector {type(self.detector).__name__} reads ids but no "
+                "TruthChannel is open (t2nav.agent.episode.run_episode opens it)"
+            )
+        return self.truth.current(observation.step)
 
     def open_oracle(self, channel: OracleChannel) -> None:
         """Accept the evaluation's oracle channel (before :meth:`reset`).
@@ -123,15 +163,16 @@ class T2NavAgent:
         """Start an episode from its first observation (its ``goal`` holds the goal image)."""
         cfg, wc = self.config, self.world_config
         goal = observation.goal
-        if self.reads_ids:
-            if not observation.categories:
+        truth = self._ids(observation, "reset")
+        goal_depth = goal_ids = None  # learned perception: no world truth reaches the detector
+        if truth is not None:
+            if not truth.categories:
                 raise ValueError(
-                    "the oracle detector needs observation.categories (world id -> category); "
+                    "the oracle detector needs the truth's categories (world id -> category); "
                     "the world left it empty"
                 )
-            self.detector.set_categories(observation.categories)
-        else:  # learned perception: no world id reaches the detector
-            goal = dataclasses.replace(goal, instance_ids=None)
+            self.detector.set_categories(truth.categories)
+            goal_depth, goal_ids = truth.goal_depth, truth.goal_ids
         self.timer = PartTimer(TIMING_PARTS)
         self.occ = OccupancyMap.for_world(wc, cfg.map)
         self.sg = SceneGraph()
@@ -148,7 +189,9 @@ class T2NavAgent:
                 )
             self.oracle = AgentOracle(self.channel, rec, lo, cfg.recognition_iou)
         with self.timer.part("goal_graph"):
-            self.goal_graph = build_goal_graph(goal, self.detector, self.encoder)
+            self.goal_graph = build_goal_graph(
+                goal, self.detector, self.encoder, depth=goal_depth, instance_ids=goal_ids
+            )
             self.reid = ReidScorer(cfg.matching.reid)
             self.reid.set_goal(goal.rgb)
         self.navigator = Navigator(
@@ -180,6 +223,7 @@ class T2NavAgent:
     # ------------------------------------------------------------------ step
     def act(self, observation: Observation) -> Action:
         """One action for ``observation``: the seven parts of Figure 2, each timed."""
+        truth = self._ids(observation, "act")
         part, step = self.timer.part, self.t
         self.timer.new_lap()
         pose = np.asarray(observation.pose, dtype=np.float64)
@@ -189,7 +233,7 @@ class T2NavAgent:
         with part("perception"):
             o = observation
             if perceive:
-                ids = o.instance_ids if self.reads_ids else None
+                ids = truth.instance_ids if truth is not None else None
                 dets = self.detector.detect(o.rgb, o.depth, ids)
                 goal_det = rec.goal_detection(step, dets) if rec is not None else None
         with part("mapping"):

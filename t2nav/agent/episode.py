@@ -6,6 +6,13 @@ world positions the metrics need (start first, one per step, from
 :meth:`World.agent_position`, never shown to the agent), the actions, the agent's own log and
 wall-clock timings split into world (render + physics) and agent time.
 
+It is also the one place where the world's :class:`~t2nav.core.contracts.WorldObservation` is
+divided (:func:`observe`): the agent receives the :class:`~t2nav.core.contracts.Observation`,
+and the :class:`~t2nav.core.contracts.Truth` goes into a
+:class:`~t2nav.core.oracle.TruthChannel` that :func:`open_truth_channel` opens only for an
+agent whose detector reads ids (``reads_ids = True``). A learned-perception agent gets no
+channel, so nothing of the truth reaches it.
+
 Introduced in notebook 05.
 """
 
@@ -15,9 +22,37 @@ import time
 
 import numpy as np
 
+from t2nav.core.contracts import Observation, WorldObservation, split_observation
+from t2nav.core.oracle import TruthChannel
 from t2nav.core.record import EpisodeRecord, RunTimings
 
-__all__ = ["run_episode"]
+__all__ = ["observe", "open_truth_channel", "run_episode"]
+
+
+def open_truth_channel(agent) -> TruthChannel | None:
+    """Open a :class:`~t2nav.core.oracle.TruthChannel` on ``agent`` if its detector reads ids.
+
+    Returns the channel (after ``agent.open_truth(channel)``), or None for any agent whose
+    ``reads_ids`` is not True: such an agent is never given the world's truth.
+
+    Introduced in notebook 05.
+    """
+    if getattr(agent, "reads_ids", False) is not True:
+        return None
+    channel = TruthChannel()
+    agent.open_truth(channel)
+    return channel
+
+
+def observe(frame: WorldObservation, channel: TruthChannel | None) -> Observation:
+    """The agent's observation of ``frame``; its truth is written into ``channel`` (if any).
+
+    Introduced in notebook 05.
+    """
+    obs, truth = split_observation(frame)
+    if channel is not None:
+        channel.step, channel.truth = int(obs.step), truth
+    return obs
 
 
 def run_episode(
@@ -32,8 +67,9 @@ def run_episode(
     agent : Agent
     seed : int, passed to ``agent.reset``
     max_steps : int, optional extra cap on actions (the world's own budget still applies)
-    callback : callable ``(step, observation, action)``, optional; called after each ``act``
-        (e.g. to keep a few frames for a figure)
+    callback : callable ``(step, frame, action)``, optional; called after each ``act`` with
+        the world's :class:`~t2nav.core.contracts.WorldObservation` (the caller's, truth
+        included; e.g. to keep a few frames for a figure)
 
     Returns
     -------
@@ -43,11 +79,12 @@ def run_episode(
 
     Introduced in notebook 05.
     """
+    channel = open_truth_channel(agent)
     t0 = time.perf_counter()
-    obs = world.reset(episode)
+    frame = world.reset(episode)
     t_world = time.perf_counter() - t0
     t1 = time.perf_counter()
-    agent.reset(obs, seed=seed)
+    agent.reset(observe(frame, channel), seed=seed)
     t_reset = time.perf_counter() - t1
     positions = [np.asarray(world.agent_position(), dtype=float).tolist()]
     actions: list[int] = []
@@ -56,11 +93,11 @@ def run_episode(
         if max_steps is not None and len(actions) >= max_steps:
             break
         ta = time.perf_counter()
-        action = int(agent.act(obs))
+        action = int(agent.act(observe(frame, channel)))
         if callback is not None:
-            callback(len(actions), obs, action)
+            callback(len(actions), frame, action)
         tb = time.perf_counter()
-        obs = world.step(action)
+        frame = world.step(action)
         tc = time.perf_counter()
         t_agent += tb - ta
         t_world += tc - tb

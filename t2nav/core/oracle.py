@@ -1,4 +1,11 @@
-"""The component oracles' channel: what the evaluation tells an agent that runs an oracle axis.
+"""The oracle channels: the only ways world truth reaches an agent.
+
+- :class:`TruthChannel`: the world's :class:`~t2nav.core.contracts.Truth` of each step, for an
+  agent whose detector reads ids (``reads_ids = True``, the oracle detector). The episode loop
+  (:func:`t2nav.agent.episode.run_episode`) opens it for such an agent only
+  (:func:`t2nav.agent.episode.open_truth_channel`) and writes each step's truth into it before
+  the agent acts; every other agent receives the sensors alone.
+- :class:`OracleChannel`: what the evaluation tells an agent that runs a component oracle.
 
 The headroom runs of issue 18 (``recognition: oracle``, ``loops: oracle``) give the agent world
 truth that no detector could give it, to measure how much a perfect component would add. That
@@ -22,7 +29,40 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["OracleChannel"]
+from t2nav.core.contracts import Truth
+
+__all__ = ["OracleChannel", "TruthChannel"]
+
+
+@dataclass
+class TruthChannel:
+    """This step's world truth, written by the episode loop, read by an id-reading detector.
+
+    Attributes
+    ----------
+    step : int, the step ``truth`` belongs to (-1 before the first observation)
+    truth : Truth or None, the world's truth of that step (None before the first observation)
+
+    Introduced in notebook 05.
+    """
+
+    step: int = -1
+    truth: Truth | None = None
+
+    def current(self, step: int) -> Truth:
+        """The truth of step ``step``.
+
+        Raises
+        ------
+        ValueError
+            If the channel holds no truth, or the truth of another step.
+        """
+        if self.truth is None or self.step != int(step):
+            raise ValueError(
+                f"TruthChannel: no truth for step {step} (the channel holds step {self.step}); "
+                "the episode loop writes it before each act (t2nav.agent.episode.run_episode)"
+            )
+        return self.truth
 
 
 @dataclass

@@ -135,15 +135,19 @@ def image_relations(ctx: GoalNode, cen: GoalNode, ctx_mask=None, cen_mask=None) 
     return rel
 
 
-def build_goal_graph(goal, detector, encoder=None) -> GoalGraph:
+def build_goal_graph(goal, detector, encoder=None, depth=None, instance_ids=None) -> GoalGraph:
     """Goal graph from a :class:`~t2nav.core.contracts.GoalImage`.
 
     Parameters
     ----------
-    goal : GoalImage (rgb, depth, instance_ids, hfov_deg)
+    goal : GoalImage (rgb, hfov_deg)
     detector : Detector
     encoder : Encoder, optional; the central object's masked crop feature (its chromaticity
         histogram is always computed)
+    depth : (H, W) float metres or None, the goal camera's depth (world truth: given to an
+        id-reading detector only; the goal graph itself never reads it)
+    instance_ids : (H, W) int or None, the goal image's id pass (world truth, for a detector
+        that reads ids)
 
     Returns
     -------
@@ -151,7 +155,7 @@ def build_goal_graph(goal, detector, encoder=None) -> GoalGraph:
 
     Introduced in notebook 05.
     """
-    dets = detector.detect(goal.rgb, goal.depth, goal.instance_ids)
+    dets = detector.detect(goal.rgb, depth, instance_ids)
     H, W = np.asarray(goal.rgb).shape[:2]
     if not dets:
         return GoalGraph(None, None, [], (H, W))

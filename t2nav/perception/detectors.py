@@ -9,7 +9,9 @@ positions and features by the scene graph, TeRM and verification.
 Choices
 -------
 - The oracle detector needs the category of each world id. The world supplies that table
-  (``Observation.categories``, given to :meth:`OracleDetector.set_categories` per episode);
+  (``Truth.categories``, which reaches the agent through its
+  :class:`~t2nav.core.oracle.TruthChannel` and is given to :meth:`OracleDetector.set_categories`
+  per episode);
   ids missing from it (walls, floor) are not objects. Every result table states that
   perception is oracle masks + labels.
 - Masks smaller than ``min_pixels`` (default 0.15% of the frame) are dropped: a learned

@@ -50,8 +50,11 @@ class Detector(Protocol):
     """What the agent needs from an object detector.
 
     ``reads_ids`` is True only for a detector that reads the world's id image (the oracle):
-    the agent then gives it ``Observation.instance_ids`` and the episode's category table
-    (``set_categories``); any other detector is given ``instance_ids=None``.
+    the agent then gives it the world's id pass and the episode's category table
+    (``set_categories``), both from the :class:`~t2nav.core.contracts.Truth` of its
+    :class:`~t2nav.core.oracle.TruthChannel`; any other detector is given
+    ``instance_ids=None`` and never sees the truth. For the goal image ``depth`` is None
+    unless the detector reads ids (the goal of an episode is an RGB image).
 
     Introduced in notebook 04.
     """

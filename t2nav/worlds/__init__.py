@@ -21,7 +21,15 @@ Introduced in notebook 05.
 
 from __future__ import annotations
 
-from t2nav.core.contracts import Action, GoalImage, Observation, World
+from t2nav.core.contracts import (
+    Action,
+    GoalImage,
+    Observation,
+    Truth,
+    World,
+    WorldGoal,
+    WorldObservation,
+)
 from t2nav.worlds import components  # noqa: F401  (registers the world backends)
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.habitat import HabitatWorld
@@ -37,8 +45,11 @@ __all__ = [
     "MiniHouseWorld",
     "Observation",
     "SceneSpec",
+    "Truth",
     "World",
     "WorldConfig",
+    "WorldGoal",
+    "WorldObservation",
     "generate_scene",
     "load_scene",
 ]

@@ -49,8 +49,8 @@ def goal_graph_of(goal_rgb, goal_depth, hfov_deg: float, detector, encoder):
 
     Introduced in notebook 04.
     """
-    goal = GoalImage(rgb=goal_rgb, depth=goal_depth, instance_ids=None, hfov_deg=float(hfov_deg))
-    return build_goal_graph(goal, detector, encoder)
+    goal = GoalImage(rgb=goal_rgb, hfov_deg=float(hfov_deg))
+    return build_goal_graph(goal, detector, encoder, depth=goal_depth)
 
 
 def baseline_score(

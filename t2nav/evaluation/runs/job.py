@@ -15,8 +15,9 @@ The world a job makes is wrapped for the scorer's goal visibility
 suffixes ``+rec_oracle`` / ``+loops_oracle``): :func:`build_job` runs such a configuration
 through :func:`t2nav.evaluation.runs.oracles.oracle_episode`, the only episode function that
 opens the agent's oracle channel; the recognition oracle needs the id pass for its goal
-masks, so the world renders it, and the channel's wrapper strips it before a learned agent
-sees a frame.
+masks, so the world renders it. Like every world truth it stays out of the agent's
+observation (:func:`t2nav.agent.episode.observe`): only an agent whose detector reads ids is
+given the truth, through its :class:`~t2nav.core.oracle.TruthChannel`.
 
 Introduced in notebook 06.
 """
@@ -128,7 +129,7 @@ class EvalJob:
     def render_ids(self) -> bool:
         """Whether the world renders its id pass: for a detector that reads it
         (:data:`t2nav.perception.components.ID_READERS`), and for the recognition oracle's
-        goal masks (never shown to a learned agent: :mod:`t2nav.evaluation.runs.oracles`)."""
+        goal masks (the truth of a frame, never shown to a learned agent)."""
         return self.perception in ID_READERS or self.recognition == "oracle"
 
     @property

@@ -8,8 +8,9 @@
 
 - **goal mask** (``recognition: oracle``): the pixels of the world's id pass equal to the
   episode's ``goal_object_id``. The job renders the id pass for this (:attr:`EvalJob.render_ids`)
-  even under learned perception, and the wrapper then removes it from every observation and
-  from the goal image before the agent sees them: a learned agent still gets no id image.
+  even under learned perception; it stays in the frame's truth, which the episode loop keeps
+  from a learned agent (:func:`t2nav.agent.episode.observe`): a learned agent still gets no
+  id image.
 - **revisits** (``loops: oracle``): :class:`OnlineRevisits` applies
   :func:`t2nav.topology.revisits.true_revisits`'s definition (r = 1.0 m, k = 30 steps, away
   2.0 m) to the world positions as they come, giving the revisited step, never a position.
@@ -18,8 +19,6 @@ Introduced in notebook 06.
 """
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 
@@ -74,15 +73,15 @@ class OracleWorld:
     world : World
     channel : OracleChannel (its ``carries_*`` flags say what to fill)
     goal_id : int, the episode's ``goal_object_id`` (the world's instance id of the goal)
-    strip_ids : bool, remove the id pass from observations and the goal image (an agent
-        whose detector does not read ids)
+
+    The frames pass through unchanged (the same objects): the episode loop divides them.
 
     Introduced in notebook 06.
     """
 
-    def __init__(self, world, channel: OracleChannel, goal_id: int, strip_ids: bool) -> None:
+    def __init__(self, world, channel: OracleChannel, goal_id: int) -> None:
         self.world, self.channel = world, channel
-        self.goal_id, self.strip_ids = int(goal_id), bool(strip_ids)
+        self.goal_id = int(goal_id)
         self.revisits = OnlineRevisits()
         self._t = -1
 
@@ -100,9 +99,6 @@ class OracleWorld:
         if ch.carries_revisits:
             xyz = np.asarray(self.world.agent_position(), dtype=float)
             ch.revisit = self.revisits.add(xyz[[0, 2]])
-        if self.strip_ids:
-            goal = dataclasses.replace(obs.goal, instance_ids=None)
-            obs = dataclasses.replace(obs, instance_ids=None, goal=goal)
         return obs
 
     def reset(self, episode):
@@ -143,5 +139,5 @@ def oracle_episode(world, episode, agent, seed: int = 0, max_steps=None, callbac
     )
     agent.open_oracle(channel)
     goal_id = int(episode.goal_object_id)
-    wrapped = OracleWorld(world, channel, goal_id, strip_ids=not agent.reads_ids)
+    wrapped = OracleWorld(world, channel, goal_id)
     return run_episode(wrapped, episode, agent, seed=seed, max_steps=max_steps, callback=callback)

@@ -9,10 +9,11 @@ Where the id image comes from
 -----------------------------
 - A world built with a scorer-only id pass (:class:`t2nav.worlds.minihouse.MiniHouseWorld`
   with ``score_ids=True``, as the evaluation's factory builds it) exposes the frame's ids
-  through ``scorer_ids()``; its observations carry no ids under learned perception
-  (``render_ids=False``), so the agent sees exactly what it sees without the wrapper.
-- Otherwise the observation's own ``instance_ids`` (oracle perception, worlds that always
-  render their id pass).
+  through ``scorer_ids()``; its frames carry no ids under learned perception
+  (``render_ids=False``), so the world does exactly what it does without the wrapper.
+- Otherwise the world frame's own ``instance_ids`` (oracle perception, worlds that always
+  render their id pass): the :class:`~t2nav.core.contracts.WorldObservation`, truth included,
+  which the episode loop divides only after this wrapper has counted it.
 - A world that offers neither is refused with a clear error: a line without visibility
   would carry a failure class that was guessed.
 
@@ -29,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from t2nav.core.contracts import Observation
+from t2nav.core.contracts import WorldObservation
 
 __all__ = ["GoalVisibility"]
 
@@ -56,7 +57,7 @@ class GoalVisibility:
         self.frame_pixels = 0
         self._goal_id: int | None = None
 
-    def _ids(self, obs: Observation) -> np.ndarray:
+    def _ids(self, obs: WorldObservation) -> np.ndarray:
         if getattr(self.world, "score_ids", False):
             return np.asarray(self.world.scorer_ids())
         if obs.instance_ids is not None:
@@ -67,13 +68,13 @@ class GoalVisibility:
             "visibility cannot be measured"
         )
 
-    def _count(self, obs: Observation) -> Observation:
+    def _count(self, obs: WorldObservation) -> WorldObservation:
         ids = self._ids(obs)
         self.frame_pixels = int(ids.size)
         self.goal_pixels.append(int(np.count_nonzero(ids == self._goal_id)))
         return obs
 
-    def reset(self, episode: Any, *args: Any, **kwargs: Any) -> Observation:
+    def reset(self, episode: Any, *args: Any, **kwargs: Any) -> WorldObservation:
         """Start ``episode`` in the wrapped world and count its first frame."""
         goal = getattr(episode, "goal_object_id", None)
         if goal is None:
@@ -85,7 +86,7 @@ class GoalVisibility:
         self.goal_pixels = []
         return self._count(self.world.reset(episode, *args, **kwargs))
 
-    def step(self, action: int) -> Observation:
+    def step(self, action: int) -> WorldObservation:
         """Apply ``action`` in the wrapped world and count the new frame."""
         return self._count(self.world.step(action))
 

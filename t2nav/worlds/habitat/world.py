@@ -23,7 +23,7 @@ Choices
   no return) and semantic cameras at ``camera_height_m`` with the profile's HFOV and size.
 - Instance ids: HM3D's semantic sensor returns per-pixel ``semantic_id`` values, the same
   numbering as InstanceImageNav's ``goal_object_id``; they are passed through as int32 with
-  0 = nothing (HM3D's 0 is unannotated). ``Observation.categories`` is the scene's id ->
+  0 = nothing (HM3D's 0 is unannotated). ``WorldObservation.categories`` is the scene's id ->
   category table (:func:`~t2nav.worlds.habitat.categories.semantic_categories`, HM3D names
   mapped to the goal categories), every step.
 - Goal images are rendered from each image goal's own camera (position, rotation, hfov,
@@ -42,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from t2nav.core.contracts import Action, GoalImage, Observation
+from t2nav.core.contracts import Action, WorldGoal, WorldObservation
 from t2nav.core.frames import quaternion_to_yaw, world_to_episode
 from t2nav.worlds.config import UNIGOAL, WorldConfig
 from t2nav.worlds.habitat.categories import semantic_categories
@@ -153,7 +153,7 @@ class HabitatWorld:
         c = self.config
         return np.where(d > 0, np.clip(d, c.depth_min_m, c.depth_max_m), 0.0).astype(np.float32)
 
-    def render_image_goal(self, params) -> GoalImage:
+    def render_image_goal(self, params) -> WorldGoal:
         """Render image goal ``params`` (an ``ImageGoal``) from its own camera, temporarily."""
         from habitat_sim.agent import SixDOFPose
         from habitat_sim.utils.common import quat_from_coeffs
@@ -170,7 +170,7 @@ class HabitatWorld:
         )
         obs = render_with_temporary_sensors(self._hs, self._sim, specs, pose)
         rgb, depth, sem = (obs[u] for u in GOAL_SENSOR_UUIDS)
-        return GoalImage(
+        return WorldGoal(
             rgb=np.ascontiguousarray(np.asarray(rgb)[..., :3], dtype=np.uint8),
             depth=self._depth(depth),
             instance_ids=np.asarray(sem).astype(np.int32),
@@ -178,12 +178,12 @@ class HabitatWorld:
         )
 
     # --- World interface ---------------------------------------------------------------
-    def _observe(self, obs: dict, collided: bool) -> Observation:
+    def _observe(self, obs: dict, collided: bool) -> WorldObservation:
         st = self._sim.get_agent(0).get_state()
         rot = st.rotation
         yaw = quaternion_to_yaw([rot.x, rot.y, rot.z, rot.w])
         ep = self._episode
-        return Observation(
+        return WorldObservation(
             rgb=np.ascontiguousarray(obs["rgb"][..., :3], dtype=np.uint8),
             depth=self._depth(obs["depth"]),
             instance_ids=np.asarray(obs["semantic"]).astype(np.int32),
@@ -195,7 +195,7 @@ class HabitatWorld:
             info={"episode_id": ep.episode_id, "scene_id": ep.scene_id},
         )
 
-    def reset(self, episode) -> Observation:
+    def reset(self, episode) -> WorldObservation:
         """Load the episode's scene if needed, place the agent, render the goal image."""
         from habitat_sim.agent import AgentState
         from habitat_sim.utils.common import quat_from_coeffs
@@ -216,7 +216,7 @@ class HabitatWorld:
         self._goal_image = self.render_image_goal(self._goal.image_goals[episode.goal_image_id])
         return self._observe(self._sim.get_sensor_observations(), False)
 
-    def step(self, action: int) -> Observation:
+    def step(self, action: int) -> WorldObservation:
         """Apply one :class:`~t2nav.core.contracts.Action`."""
         if self._episode is None:
             raise RuntimeError("step: call reset(episode) first")

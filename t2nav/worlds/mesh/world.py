@@ -23,7 +23,7 @@ Behaviour (the same contract as :class:`~t2nav.worlds.minihouse.MiniHouseWorld`)
   (position, full rotation quaternion, hfov, image_dimensions).
 - Depth: metres along the optical axis, clipped to ``[depth_min_m, depth_max_m]``, 0 where
   nothing was hit. Ids: the semantic mesh's instance ids, 0 = unannotated;
-  ``Observation.categories`` is the semantic.txt table, so it covers every id of every id
+  ``WorldObservation.categories`` is the semantic.txt table, so it covers every id of every id
   image.
 - Motion and navigability: :class:`~t2nav.worlds.mesh.navmap.NavMap` of the visual mesh at
   the start's floor height (one level per episode: no stairs), forward ``forward_step_m``
@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from t2nav.core.contracts import GoalImage, Observation
+from t2nav.core.contracts import WorldGoal, WorldObservation
 from t2nav.core.frames import quaternion_to_yaw
 from t2nav.worlds.config import MAX_CACHED_SCENES, WorldConfig
 from t2nav.worlds.episodes import load_split, scene_basename, split_path
@@ -204,13 +204,13 @@ class MeshWorld(PlanarAgent):
         return bool(nav.navigable(p[[0, 2]]))
 
     def categories(self) -> dict[int, str]:
-        """The current scene's id -> category table (semantic.txt, ``Observation.categories``)."""
+        """The current scene's id -> category table (semantic.txt; the frames' categories)."""
         if self._scene is None:
             raise RuntimeError("no scene loaded: call reset(episode) first")
         return dict(self._scene.categories)
 
     # --- World interface -------------------------------------------------------------------
-    def reset(self, episode, dataset: Any = None) -> Observation:
+    def reset(self, episode, dataset: Any = None) -> WorldObservation:
         """Start ``episode`` (its goal from ``dataset`` or the constructor's)."""
         if dataset is not None:
             self._goals.update(getattr(dataset, "goals", dataset))
@@ -236,10 +236,10 @@ class MeshWorld(PlanarAgent):
             )
         ig = self.goal.image_goals[int(episode.goal_image_id)]
         rgb, depth, ids = self.render_view(ig.position, ig.rotation, ig.hfov, ig.image_dimensions)
-        self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
+        self._goal_image = WorldGoal(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
         return self._observe()
 
-    def step(self, action: int) -> Observation:
+    def step(self, action: int) -> WorldObservation:
         """Apply one :class:`~t2nav.core.contracts.Action` and observe."""
         if self._scene is None:
             raise RuntimeError("episode is over (or not started): call reset(episode)")
@@ -293,9 +293,9 @@ class MeshWorld(PlanarAgent):
         depth = np.where(depth > 0, np.clip(depth, cfg.depth_min_m, cfg.depth_max_m), 0.0)
         return rgb, depth.astype(np.float32), ids
 
-    def _observe(self) -> Observation:
+    def _observe(self) -> WorldObservation:
         rgb, depth, ids = self.render_view(self.camera_position(), self._yaw)
-        return Observation(
+        return WorldObservation(
             rgb=rgb,
             depth=depth,
             instance_ids=ids,

@@ -41,13 +41,13 @@ Conventions and choices
 - Scenes are loaded from ``{scenes_dir}/<scene basename>.json`` (default
   ``DATA_DIR / "scenes"``) or registered in memory with :meth:`add_scene`; the renderers of
   the last ``max_cached_scenes`` scenes are kept (:mod:`t2nav.worlds.minihouse.scenes`).
-- Categories: ``Observation.categories`` is the scene's id -> category table.
+- Categories: ``WorldObservation.categories`` is the scene's id -> category table.
 - Ids: with ``render_ids=False`` the id pass is skipped (``instance_ids`` None in
   observations and the goal image); RGB and depth are the same as with it (tested).
 - Scorer ids: ``score_ids=True`` renders the id pass of every agent frame for the evaluation
   only. The frame's id image is kept for :meth:`scorer_ids` (read by
   :class:`t2nav.evaluation.runs.visibility.GoalVisibility`) and never put in an
-  :class:`~t2nav.core.contracts.Observation` unless ``render_ids`` is True too.
+  :class:`~t2nav.core.contracts.WorldObservation` unless ``render_ids`` is True too.
 
 Introduced in notebook 05.
 """
@@ -60,7 +60,7 @@ from typing import Any
 
 import numpy as np
 
-from t2nav.core.contracts import GoalImage, Observation
+from t2nav.core.contracts import WorldGoal, WorldObservation
 from t2nav.core.frames import quaternion_to_pitch, quaternion_to_yaw, vertical_fov_deg, wrap_angle
 from t2nav.worlds.config import MAX_CACHED_SCENES, WorldConfig
 from t2nav.worlds.episodes import episode_origin, episodes_root, find_goal, scene_basename
@@ -94,8 +94,9 @@ class MiniHouseWorld(PlanarAgent):
         default the shipped ``DATA_DIR / "episodes/instance_imagenav"``.
     max_cached_scenes : renderers kept alive.
     render_ids : render the instance-id pass. With False the id pass is never drawn:
-        ``Observation.instance_ids`` and ``GoalImage.instance_ids`` are None (learned
-        perception sees no world ids); ``Observation.categories`` stays filled.
+        ``WorldObservation.instance_ids`` and ``WorldGoal.instance_ids`` are None (learned
+        perception does not need it: the agent never receives the truth of a frame);
+        ``WorldObservation.categories`` stays filled.
     score_ids : render each agent frame's id pass for the scorer only (:meth:`scorer_ids`),
         whatever ``render_ids`` says; observations are unchanged by it.
 
@@ -124,7 +125,7 @@ class MiniHouseWorld(PlanarAgent):
         self._state: SceneState | None = None
         self.episode = None
         self.goal = None
-        self._goal_image: GoalImage | None = None
+        self._goal_image: WorldGoal | None = None
         self._categories: dict[int, str] = {}
 
     # --- scenes and goals ------------------------------------------------------------------
@@ -156,7 +157,7 @@ class MiniHouseWorld(PlanarAgent):
         return self._state.renderer
 
     def categories(self) -> dict[int, str]:
-        """The current scene's id -> category table (``Observation.categories``)."""
+        """The current scene's id -> category table (``WorldObservation.categories``)."""
         return {int(o["id"]): str(o["category"]) for o in self.scene.objects}
 
     def _find_goal(self, episode) -> Any:
@@ -173,7 +174,7 @@ class MiniHouseWorld(PlanarAgent):
         return self._goals[key]
 
     # --- World interface -------------------------------------------------------------------
-    def reset(self, episode, dataset: Any = None) -> Observation:
+    def reset(self, episode, dataset: Any = None) -> WorldObservation:
         """Start ``episode``; ``dataset`` (Dataset or goals mapping) may supply its goal."""
         if dataset is not None:
             self.add_goals(dataset)
@@ -190,7 +191,7 @@ class MiniHouseWorld(PlanarAgent):
         self._check_start(episode)
         ig = goal.image_goals[int(episode.goal_image_id)]
         rgb, depth, ids = self.render_image_goal(ig, ids=self.render_ids)
-        self._goal_image = GoalImage(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
+        self._goal_image = WorldGoal(rgb=rgb, depth=depth, instance_ids=ids, hfov_deg=ig.hfov)
         return self._observe()
 
     def render_image_goal(self, ig, scene_id: str | None = None, ids: bool = False):
@@ -227,7 +228,7 @@ class MiniHouseWorld(PlanarAgent):
             where = episode_origin(episode, self.episodes_root)
             raise ValueError(f"{where}: {why} in scene {episode.scene_id!r}")
 
-    def step(self, action: int) -> Observation:
+    def step(self, action: int) -> WorldObservation:
         """Apply one :class:`~t2nav.core.contracts.Action` and observe."""
         if self._state is None:
             raise RuntimeError("episode is over (or not started): call reset(episode)")
@@ -343,12 +344,12 @@ class MiniHouseWorld(PlanarAgent):
             )
         return self._scorer_ids
 
-    def _observe(self) -> Observation:
+    def _observe(self) -> WorldObservation:
         rgb, depth, ids = self.render_agent_view(
             self.agent_position(), self._yaw, ids=self.render_ids or self.score_ids
         )
         self._scorer_ids = ids if self.score_ids else None
-        return Observation(
+        return WorldObservation(
             rgb=rgb,
             depth=depth,
             instance_ids=ids if self.render_ids else None,

@@ -30,7 +30,7 @@ import numpy as np
 from scipy import ndimage
 from skimage.graph import MCP_Geometric
 
-from t2nav.core.contracts import Action, GoalImage, Observation
+from t2nav.core.contracts import Action, WorldGoal, WorldObservation
 from t2nav.core.frames import world_to_episode, wrap_angle
 from t2nav.worlds.config import WorldConfig
 from t2nav.worlds.toy.render import raycast
@@ -128,12 +128,12 @@ class ToyWorld:
             return True
         return any(math.hypot(x - o.xy[0], y - o.xy[1]) < o.radius + r for o in self.objects)
 
-    def _observe(self, collided: bool = False) -> Observation:
+    def _observe(self, collided: bool = False) -> WorldObservation:
         x, y, yaw = self._state
         rgb, depth, ids = self.render(x, y, yaw)
         start, start_yaw = habitat_pose(*self._ep.start)
         here, yaw = habitat_pose(x, y, yaw)
-        return Observation(
+        return WorldObservation(
             rgb=rgb,
             depth=depth,
             instance_ids=ids,
@@ -145,10 +145,10 @@ class ToyWorld:
         )
 
     def categories(self) -> dict[int, str]:
-        """The id -> category table of the objects (``Observation.categories``)."""
+        """The id -> category table of the objects (``WorldObservation.categories``)."""
         return {o.oid: o.category for o in self.objects}
 
-    def reset(self, episode: ToyEpisode) -> Observation:
+    def reset(self, episode: ToyEpisode) -> WorldObservation:
         """Start ``episode``: place the agent, render the goal image, observe."""
         self._ep = episode
         self._state = list(episode.start)
@@ -156,11 +156,11 @@ class ToyWorld:
         self._over = False
         gx, gy, gyaw = episode.goal_view
         grgb, gdepth, gids = self.render(gx, gy, gyaw)
-        self._goal = GoalImage(grgb, gdepth, gids, self.config.hfov_deg)
+        self._goal = WorldGoal(grgb, gdepth, gids, self.config.hfov_deg)
         self._field = None
         return self._observe()
 
-    def step(self, action: int) -> Observation:
+    def step(self, action: int) -> WorldObservation:
         """Apply one :class:`~t2nav.core.contracts.Action` and observe."""
         if self._over:
             raise ValueError("episode is over; call reset")
