@@ -230,7 +230,8 @@ class Agent(Protocol):
     holds the goal image), then ``act`` once per step until the world reports the
     episode over. Both receive the agent's :class:`Observation` only, never the world's
     :class:`Truth`; an agent whose detector reads ids (``reads_ids = True``) is given the
-    truth through a :class:`t2nav.core.oracle.TruthChannel` (``open_truth``). ``episode_log`` returns the typed :class:`t2nav.core.record.AgentLog`.
+    truth through a :class:`t2nav.core.oracle.TruthChannel` (``open_truth``).
+    ``episode_log`` returns the typed :class:`t2nav.core.record.AgentLog`.
 
     Introduced in notebook 05.
     """
