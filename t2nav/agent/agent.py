@@ -123,7 +123,7 @@ class T2NavAgent:
             raise ValueError(f"T2NavAgent.open_truth: expected a TruthChannel, got {channel!r}")
         self.truth = channel
 
-    def _ids(self, observation: Observation, method: str) -> Truth | None:
+    def _truth_of(self, observation: Observation, method: str) -> Truth | None:
         """This step's truth for an id-reading detector (None for any other)."""
         if not isinstance(observation, Observation):
             raise ValueError(
@@ -163,7 +163,7 @@ class T2NavAgent:
         """Start an episode from its first observation (its ``goal`` holds the goal image)."""
         cfg, wc = self.config, self.world_config
         goal = observation.goal
-        truth = self._ids(observation, "reset")
+        truth = self._truth_of(observation, "reset")
         goal_depth = goal_ids = None  # learned perception: no world truth reaches the detector
         if truth is not None:
             if not truth.categories:
@@ -223,7 +223,7 @@ class T2NavAgent:
     # ------------------------------------------------------------------ step
     def act(self, observation: Observation) -> Action:
         """One action for ``observation``: the seven parts of Figure 2, each timed."""
-        truth = self._ids(observation, "act")
+        truth = self._truth_of(observation, "act")
         part, step = self.timer.part, self.t
         self.timer.new_lap()
         pose = np.asarray(observation.pose, dtype=np.float64)
