@@ -3,8 +3,10 @@ the episode loop divides each world frame into the agent's observation and the t
 only an agent whose detector reads ids gets the truth, through its channel.
 
 The agents are built the way the evaluation builds them (:func:`build_job`, ``make_world``,
-:func:`play`), on the toy world with sentinels in everything that is truth, and every object
-the agent holds afterwards is searched for them."""
+:func:`play`), on the toy world with sentinels in everything that is truth. Afterwards every
+object the agent holds is searched for them (:func:`leaks`), and every holder of the sentinels
+is listed from their side (:func:`other_holders`, which also sees module globals and class
+attributes). The oracle agent's run is the positive control: both searches find its channel."""
 
 from __future__ import annotations
 
@@ -135,10 +137,27 @@ def leaks(agent, world: SentinelWorld) -> list[str]:
             found.append(type(o).__name__)
         elif isinstance(o, str) and o.startswith(PREFIX):
             found.append(f"category name {o!r}")
-        elif isinstance(o, np.ndarray) and o.size and o.dtype != bool:
+        elif isinstance(o, np.ndarray) and o.size:
             if any(np.may_share_memory(o, a) for a in world.arrays):
                 found.append(f"array {o.shape} {o.dtype} of the world's truth")
     return found
+
+
+def other_holders(world: SentinelWorld) -> list[str]:
+    """Who, besides the world and its frames, holds the world's sentinel table, ``info`` or
+    sentinel object: a search from the referents' side, which also sees module globals and
+    class attributes that :func:`reachable` does not walk."""
+    gc.collect()
+    own = [world, world.__dict__, world.info, *world.frames]
+    own += [f.__dict__ for f in world.frames]
+    targets = (world.table, world.info, SENTINEL)
+    allowed = {id(o) for o in own} | {id(own), id(targets), id(globals())}
+    out = []
+    for target in targets:
+        for r in gc.get_referrers(target):
+            if id(r) not in allowed and not isinstance(r, types.FrameType):
+                out.append(f"{type(r).__name__} holds {type(target).__name__}")
+    return out
 
 
 def test_the_agent_observation_has_no_field_for_truth():
@@ -192,6 +211,7 @@ def test_a_learned_agent_built_like_the_evaluations_holds_no_truth():
     assert len(world.frames) == line["steps"] + 1  # the world handed out its truth each step
     assert len(world.arrays) == 3 * len(world.frames)
     assert leaks(agent, world) == []
+    assert other_holders(world) == []
     with pytest.raises(ValueError, match="does not read ids"):
         agent.open_truth(TruthChannel())
 
@@ -201,7 +221,7 @@ def test_the_recognition_oracle_gives_a_learned_agent_goal_masks_not_truth():
     agent, world, line = _run("full+rec_oracle", "learned")
     assert line["recognition"] == "oracle" and agent.truth is None
     assert agent.channel is not None and agent.channel.goal_mask is not None
-    assert leaks(agent, world) == []
+    assert leaks(agent, world) == [] and other_holders(world) == []
 
 
 def test_the_oracle_agent_gets_the_truth_through_its_channel():
@@ -214,6 +234,7 @@ def test_the_oracle_agent_gets_the_truth_through_its_channel():
     assert truth.instance_ids is world.frames[-2].instance_ids
     assert agent.detector._cat == {k: v for k, v in world.table.items() if k != 0}
     assert agent.goal_graph.label.startswith(PREFIX)  # the goal graph read the sentinel table
+    assert other_holders(world)  # the channel's Truth holds them
     found = leaks(agent, world)  # the search finds what the channel holds
     assert "TruthChannel" in found and "Truth" in found
     assert any(f.startswith("array") for f in found)
