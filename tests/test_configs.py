@@ -164,10 +164,14 @@ def test_perceptions_are_the_registered_detectors():
 
 def test_registry_lists_the_components():
     assert {"efficientnet-lite0", "openclip", "histogram"} <= set(registry.names("encoder"))
-    assert registry.names("loop_response") == ("blacklist",)
+    responses = ("authors", "blacklist", "redirect", "visited_cost")
+    assert registry.names("loop_response") == responses
+    assert registry.names("explorer") == ("kit", "unigoal")
     assert EncoderConfig("openclip:ViT-B-32:x.pt").kind == "openclip"
     with pytest.raises(ValueError, match="loop_response"):
         NavigatorConfig(loop_response="teleport")
+    with pytest.raises(ValueError, match="explorer"):
+        NavigatorConfig(explorer="random")
 
 
 # ---------------------------------------------------------------------------- shipped hashes
@@ -194,9 +198,10 @@ def test_the_fixture_reproduces_the_v2_hashes():
 
 #: The values benchmark v2's shipped runs used where issue 19's calibration moved them (the
 #: values came from the train calibration of 2026-12-17, see the git history of
-#: t2nav/agent/config.py), and re-identification off.
+#: t2nav/agent/config.py), re-identification off, and turning in place without a frontier.
 V2_BEHAVIOUR = {
     "matching.reid": "off",
+    "navigator.no_frontier": "spin",
     "navigator.approach_score": 0.3,
     "navigator.final_guess_frac": 0.8,
     "tslc.min_features": 1,
@@ -209,16 +214,26 @@ V2_BEHAVIOUR = {
 def test_canonical_view_keeps_the_v2_hash_with_the_v2_behaviour(name, perception):
     """Benchmark v2's runs (the fixture): with v2's values (:data:`V2_BEHAVIOUR`) their views
     and hashes come back exactly; with today's defaults the hash differs. (The view keeps
-    ``verify_score = None``, so the per-perception thresholds it resolves to are not hashed.)"""
+    ``verify_score = None``: rule 1 did not hash the per-perception thresholds; rule 2 does,
+    tests/test_agent_hashing.py.)"""
     doc = _shipped()
     key = f"{perception}/{name}"
     det = DetectorConfig(perception)
     new = AgentConfig.ablation(name, detector=det)
-    assert _old_hash(new.canonical_view(), doc["world"]) != doc["hashes"][key]
+    assert _old_hash(new.canonical_view(rule=1), doc["world"]) != doc["hashes"][key]
     cfg = AgentConfig.ablation(name, detector=det).with_values(V2_BEHAVIOUR)
-    view = cfg.canonical_view()
+    view = cfg.canonical_view(rule=1)
     assert view == doc["agents"][key]
     assert _old_hash(view, doc["world"]) == doc["hashes"][key]
+
+
+#: NavigatorConfig fields of issue 27 (explorers, the kit's switches, the loop responses).
+ISSUE_27 = tuple(
+    f.name
+    for f in dataclasses.fields(NavigatorConfig)
+    if f.name == "explorer"
+    or f.name.startswith(("kit_", "unigoal_", "visited_", "redirect_", "authors_"))
+)
 
 
 def test_canonical_view_covers_every_field_once():
@@ -231,7 +246,14 @@ def test_canonical_view_covers_every_field_once():
         if dataclasses.is_dataclass(value):
             for g in dataclasses.fields(value):
                 new = (f.name, g.name) not in covered | set(EXECUTION_FIELDS)
-                later = ("loop_response", "reid", "w_reid", "reid_lo", "reid_hi")
+                later = (
+                    "loop_response",
+                    "reid",
+                    "w_reid",
+                    "reid_lo",
+                    "reid_hi",
+                    "no_frontier",
+                ) + ISSUE_27
                 assert not new or g.name in later, (f.name, g.name)
         else:  # switches and oracle axes added later enter the view only when set
             assert (
@@ -246,37 +268,38 @@ ADDED_SWITCHES = {"final_guess": "off"}
 
 @pytest.mark.parametrize("name", sorted(ADDED_SWITCHES))
 def test_an_added_switch_enters_the_view_only_when_set(name):
-    assert name not in AgentConfig().canonical_view()
-    view = AgentConfig().with_values({name: ADDED_SWITCHES[name]}).canonical_view()
+    assert name not in AgentConfig().canonical_view(rule=1)
+    view = AgentConfig().with_values({name: ADDED_SWITCHES[name]}).canonical_view(rule=1)
     assert view[name] == ADDED_SWITCHES[name]
 
 
-ORACLE_FIELDS = ("recognition", "loops", "recognition_iou")
+ORACLE_FIELDS = ("recognition", "loops", "recognition_iou", "loops_oracle_fires")
 
 
 def test_the_oracle_axes_enter_the_view_only_when_set():
     base = AgentConfig.ablation("full")
-    assert not set(ORACLE_FIELDS) & set(base.canonical_view())
-    view = AgentConfig.ablation("full+rec_oracle+loops_oracle").canonical_view()
+    assert not set(ORACLE_FIELDS) & set(base.canonical_view(rule=1))
+    view = AgentConfig.ablation("full+rec_oracle+loops_oracle").canonical_view(rule=1)
     assert (view["recognition"], view["loops"]) == ("oracle", "oracle")
-    assert AgentConfig(recognition_iou=0.7).canonical_view()["recognition_iou"] == 0.7
+    assert AgentConfig(recognition_iou=0.7).canonical_view(rule=1)["recognition_iou"] == 0.7
 
 
 def test_a_new_field_enters_the_view_only_when_it_differs():
-    base = AgentConfig().canonical_view()
+    base = AgentConfig().canonical_view(rule=1)
     assert "navigator.loop_response" not in base
     assert (
-        AgentConfig(navigator=NavigatorConfig(inflate_m=0.18)).canonical_view()["inflate_m"] == 0.18
+        AgentConfig(navigator=NavigatorConfig(inflate_m=0.18)).canonical_view(rule=1)["inflate_m"]
+        == 0.18
     )
     other = dataclasses.replace(AgentConfig(), navigator=NavigatorConfig(loop_response="blacklist"))
-    assert other.canonical_view() == base
+    assert other.canonical_view(rule=1) == base
 
 
 def test_registered_targets_live_in_their_owners_package_and_resolve():
     import importlib.util
 
     for entry in registry.entries():
-        if entry.kind not in ("detector", "encoder", "loop_response"):
+        if entry.kind not in ("detector", "encoder", "loop_response", "explorer"):
             continue
         owner_pkg = entry.owner.rsplit(".", 1)[0]
         assert entry.module.startswith(owner_pkg + "."), entry

@@ -151,7 +151,7 @@ class Regrouped:
 
     inner: Flat = field(default_factory=Flat)
 
-    def canonical_view(self) -> dict:
+    def canonical_view(self, rule: int = 2) -> dict:  # the view of each hash rule (one here)
         return {"a_m": self.inner.a_m, "b": self.inner.b}
 
 

@@ -23,7 +23,16 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-__all__ = ["BEFORE", "EXECUTION_FIELDS", "FLAT_FIELDS", "SWITCHED", "canonical_view"]
+__all__ = [
+    "ACTS_ONLY_WITH",
+    "BEFORE",
+    "EXECUTION_FIELDS",
+    "FLAT_FIELDS",
+    "SWITCHED",
+    "canonical_view",
+    "missing_as_before",
+    "inert",
+]
 
 #: Old flat ``AgentConfig`` field -> (section, field) of the nested configs (section None:
 #: a field of AgentConfig itself), in the old field order.
@@ -68,13 +77,37 @@ FLAT_FIELDS = {
 EXECUTION_FIELDS = (("detector", "backend"), ("encoder", "backend"))
 
 #: Later fields whose default is not the behaviour before them: (section, field) -> the value
-#: that reproduces that behaviour (the re-identification score of issue 19 is on by default).
+#: that reproduces that behaviour (the re-identification score of issue 19 is on by default;
+#: issue 25's fallback when no frontier is reachable replaced turning in place).
 BEFORE = {
     ("matching", "reid"): "off",
     ("matching", "w_reid"): 0.0,
     ("matching", "reid_lo"): 0.0,
     ("matching", "reid_hi"): 1.0,
+    ("navigator", "no_frontier"): "spin",
+    (None, "loops_oracle_fires"): "per_run",  # issue 27: the loops oracle fires per event
 }
+
+#: Later fields that act only while another (dotted, resolved) field has one value:
+#: (section, field) -> (dotted switch, the value under which it acts). Under any other value
+#: they change nothing, and leave the view of both rules.
+ACTS_ONLY_WITH = {(None, "loops_oracle_fires"): ("loops", "oracle")}
+
+
+def inert(config, section: str | None, name: str) -> bool:
+    """Whether the later field ``section.name`` changes nothing in ``config`` (its switch of
+    :data:`ACTS_ONLY_WITH` has another value).
+
+    Introduced in notebook 06.
+    """
+    switch = ACTS_ONLY_WITH.get((section, name))
+    if switch is None:
+        return False
+    holder = config
+    for part in switch[0].split("."):
+        holder = getattr(holder, part)
+    return holder != switch[1]
+
 
 #: Later fields that act only through a switch: (section, field) -> (switch field, its off
 #: value); with the switch off they leave the view (they change nothing then).
@@ -151,6 +184,31 @@ def canonical_view(config) -> dict[str, Any]:
         elif f.name == "loops":
             if value == "oracle":
                 out[f.name] = value
-        elif value != _default(f):
+        elif inert(config, None, f.name):
+            continue
+        elif value != BEFORE.get((None, f.name), _default(f)):
             out[f.name] = _plain(value)
+    return out
+
+
+def missing_as_before(agent: dict[str, Any]) -> dict[str, Any]:
+    """A nested agent configuration (``to_dict`` form) with every :data:`BEFORE` field it
+    lacks set to its old-behaviour value.
+
+    A resolved ``<name>.config.yaml`` lists every field that existed when it was written; a
+    field it lacks came later, so the run behaved as that field's :data:`BEFORE` value (e.g.
+    ``navigator.no_frontier = "spin"`` for the v3 runs). A top-level field (section None) is
+    filled only in a configuration that names sections (a resolved file, not a few overrides).
+    Returns a new dict; ``agent`` is not changed.
+
+    Introduced in notebook 06.
+    """
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in agent.items()}
+    whole = any(isinstance(v, dict) for v in out.values())
+    for (section, name), value in BEFORE.items():
+        if section is None:
+            if whole and name not in out:
+                out[name] = value
+        elif isinstance(out.get(section), dict) and name not in out[section]:
+            out[section][name] = value
     return out
