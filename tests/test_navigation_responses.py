@@ -211,6 +211,7 @@ def test_default_hashes_are_the_shipped_ones(perception):
 
 def test_the_navigator_builds_both_by_name_and_hands_the_cycle_over():
     from t2nav.agent import T2NavAgent
+    from t2nav.agent.episode import observe, open_truth_channel
     from t2nav.graphs.config import MatchingConfig
     from t2nav.perception.config import EncoderConfig
     from t2nav.worlds.toy import two_room_world
@@ -220,7 +221,7 @@ def test_the_navigator_builds_both_by_name_and_hands_the_cycle_over():
         "tslc", encoder=EncoderConfig("histogram"), matching=MatchingConfig(reid="off")
     ).with_values({"navigator.explorer": "unigoal", "navigator.loop_response": "redirect"})
     agent = T2NavAgent(cfg, world.config)
-    agent.reset(world.reset(eps[0]), seed=0)
+    agent.reset(observe(world.reset(eps[0]), open_truth_channel(agent)), seed=0)
     nav = agent.navigator
     assert isinstance(nav.explorer, UniGoalExplorer)
     nav.trail = [np.array([0.1 * t, 0.0]) for t in range(20)]
