@@ -35,7 +35,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import ndimage
 from skimage.draw import line as draw_line
 from skimage.graph import MCP_Geometric
 
@@ -43,6 +42,7 @@ from t2nav.core.contracts import Action
 from t2nav.core.frames import wrap_angle
 from t2nav.mapping.config import MapConfig
 from t2nav.navigation.config import NavigatorConfig
+from t2nav.navigation.dilation import ObstacleDilation, pool_any
 from t2nav.navigation.distance_field import DistanceField, disk, nearest_open
 from t2nav.worlds.config import WorldConfig
 
@@ -106,6 +106,8 @@ class Planner:
         self.margin_cells = int(round(margin_m / cell_m))
         self._hard = disk(self.hard_cells)
         self._soft = disk(self.inflate_cells)
+        #: the obstacle dilations, kept between replans (:mod:`t2nav.navigation.dilation`)
+        self._dilation = ObstacleDilation((self._hard, self._soft))
 
     # ------------------------------------------------------------------ grids
     def cost_grid(self, occ, extra_xy: np.ndarray | None = None, agent_xy=None):
@@ -120,14 +122,13 @@ class Planner:
         r0, c0 = rs.start, cs.start
         h = min(rs.stop - r0, occ.n - r0) // f * f
         w = min(cs.stop - c0, occ.n - c0) // f * f
-        obs = occ.obstacle[r0 : r0 + h, c0 : c0 + w]
-        known = occ.explored[r0 : r0 + h, c0 : c0 + w]
-        any_obs = obs.any()
-        hard = ndimage.binary_dilation(obs, structure=self._hard) if any_obs else obs
-        soft = ndimage.binary_dilation(obs, structure=self._soft) if any_obs else obs
+        win = slice(r0, r0 + h), slice(c0, c0 + w)
+        obs = occ.obstacle[win]
+        known = occ.explored[win]
+        hard, soft = self._dilation.window(occ, *win)
 
         def pool(a):
-            return a.reshape(h // f, f, w // f, f).any(axis=(1, 3))
+            return pool_any(a, f)
 
         blocked = pool(hard)
         soft_c = pool(soft)
