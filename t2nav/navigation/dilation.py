@@ -54,7 +54,7 @@ class ObstacleDilation:
         self.structures = [np.asarray(s, dtype=bool) for s in structures]
         for s in self.structures:
             if s.ndim != 2 or s.shape[0] != s.shape[1] or s.shape[0] % 2 == 0:
-                raise ValueError(f"ObstacleDilation: structure of shape {s.shape} is not odd square")
+                raise ValueError(f"ObstacleDilation: structure shape {s.shape} is not odd square")
         self.k = max(s.shape[0] // 2 for s in self.structures)
         self._occ = None
         self._seen: np.ndarray | None = None  # the obstacles the dilations hold
