@@ -15,7 +15,8 @@ Choices
   obstacle point of that column (or of the farthest floor return when the column sees no
   obstacle); the fan polygon from the camera through those ranges is marked explored and
   free. This also clears the floor strip under the camera's lower field of view, which floor
-  points alone never see.
+  points alone never see. The fan's cells are scikit-image's ``draw.polygon``'s, computed by
+  scanlines (:mod:`t2nav.mapping.fill`).
 - Depth is subsampled with ``depth_stride`` (2 px at 160 x 120) for speed; the map is exact
   enough at 5 cm cells for a 0.25 m forward step.
 - A blocked MOVE_FORWARD marks the cells just in front of the agent as obstacles
@@ -29,10 +30,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from skimage.draw import polygon as draw_polygon
 
 from t2nav.core.frames import camera_points, to_episode_frame
 from t2nav.mapping.config import MapConfig
+from t2nav.mapping.fill import polygon_window
 from t2nav.worlds.config import WorldConfig
 
 __all__ = ["OBSTACLE_HEADROOM_M", "OccupancyMap"]
@@ -202,9 +203,10 @@ class OccupancyMap:
         c = self.n // 2
         pr = np.concatenate([[pose[1]], ys]) / self.cell_m + c
         pcol = np.concatenate([[pose[0]], xs]) / self.cell_m + c
-        rr, cc = draw_polygon(pr, pcol, shape=(self.n, self.n))
-        self.free_seen[rr, cc] = True
-        self.explored[rr, cc] = True
+        r0, c0, fan = polygon_window(pr, pcol, (self.n, self.n))
+        win = slice(r0, r0 + fan.shape[0]), slice(c0, c0 + fan.shape[1])
+        self.free_seen[win] |= fan
+        self.explored[win] |= fan
 
     def _mark_self(self, pose: np.ndarray, radius_m: float = 0.15) -> None:
         r, c = self.to_cell(pose[:2])
