@@ -213,10 +213,10 @@ def camera_points(
         raise ValueError(f"depth must have shape (H, W), got {depth.shape}")
     rows = np.arange(0, depth.shape[0], stride)
     cols = np.arange(0, depth.shape[1], stride)
-    d = depth[np.ix_(rows, cols)].astype(np.float64)
+    d = depth[::stride, ::stride].astype(np.float64)  # rows x cols
     keep = d > 0
     if mask is not None:
-        keep &= np.asarray(mask)[np.ix_(rows, cols)]
+        keep &= np.asarray(mask)[::stride, ::stride]
     vv, uu = np.nonzero(keep)
     d = d[vv, uu]
     u = cols[uu].astype(np.float64)
