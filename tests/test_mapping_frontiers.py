@@ -6,6 +6,7 @@ import numpy as np
 from fakes import room_with_two_openings
 
 from t2nav.mapping.frontiers import Blacklist, find_frontiers, score_frontiers
+from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.navigation.planner import Planner
 
 
@@ -65,3 +66,21 @@ def test_blacklist_changes_the_chosen_frontier():
     # expired: the near frontier wins again
     fr = scored(occ, (1.0, 0.0), blacklist=bl, step=60)
     assert fr[0].xy[0] > 0 and len(bl) == 0
+
+
+def test_frontier_cells_are_free_cells_next_to_unknown_ones():
+    """The frontier cells of random maps against scipy's 4-neighbour dilation of unknown."""
+    from scipy import ndimage
+
+    rng = np.random.default_rng(5)
+    four = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
+    for _ in range(5):
+        occ = OccupancyMap(cell_m=0.05, size_m=3.0)
+        occ.explored[:] = rng.random(occ.explored.shape) < 0.6
+        occ.free_seen[:] = occ.explored & (rng.random(occ.explored.shape) < 0.8)
+        occ.obstacle[:] = occ.explored & ~occ.free_seen
+        win = (slice(0, occ.n), slice(0, occ.n))
+        got = np.vstack([f.cells_xy for f in find_frontiers(occ, win, min_size=1)])
+        front = occ.free & ndimage.binary_dilation(~occ.explored, structure=four)
+        want = occ.to_xy(np.argwhere(front))
+        assert sorted(map(tuple, got)) == sorted(map(tuple, want))

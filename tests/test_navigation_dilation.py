@@ -60,3 +60,17 @@ def test_new_map_starts_again():
     full = (slice(0, a.n), slice(0, a.n))
     assert dil.window(a, *full)[0].sum() == disk(2).sum()
     assert not dil.window(b, *full)[0].any()
+
+
+def test_at_many_is_at_of_each_point():
+    from t2nav.navigation.distance_field import DistanceField
+
+    rng = np.random.default_rng(1)
+    dist = rng.random((7, 9))
+    dist[2, 3] = np.inf
+    fld = DistanceField(dist, dist > 2, dist, r0=100, c0=96, factor=2, cell_m=0.05, n=240)
+    xy = rng.uniform(-1.5, 0.5, (200, 2))
+    xy[:3] = [[-0.6, -0.5], [-0.575, -0.5], [3.0, 3.0]]  # cell edges and outside the window
+    want = np.array([fld.at(p) for p in xy])
+    assert np.array_equal(fld.at_many(xy), want)
+    assert np.isinf(fld.at_many(xy[2:3]))[0]

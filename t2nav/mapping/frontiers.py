@@ -95,6 +95,16 @@ class Blacklist:
         return len(self.regions)
 
 
+def _near(a: np.ndarray) -> np.ndarray:
+    """(h, w) bool: ``a`` or a 4-neighbour of it (the dilation by :data:`_FOUR`, zero border)."""
+    out = a.copy()
+    out[1:] |= a[:-1]
+    out[:-1] |= a[1:]
+    out[:, 1:] |= a[:, :-1]
+    out[:, :-1] |= a[:, 1:]
+    return out
+
+
 def find_frontiers(occ, window=None, *, min_size: int) -> list[Frontier]:
     """Frontier clusters of an :class:`~t2nav.mapping.occupancy.OccupancyMap`.
 
@@ -114,10 +124,9 @@ def find_frontiers(occ, window=None, *, min_size: int) -> list[Frontier]:
     Introduced in notebook 05.
     """
     rs, cs = window if window is not None else occ.bbox(2)
-    free = occ.free[rs, cs]
+    free = occ.free_seen[rs, cs] & ~occ.obstacle[rs, cs]
     unknown = ~occ.explored[rs, cs]
-    near_unknown = ndimage.binary_dilation(unknown, structure=_FOUR)
-    front = free & near_unknown
+    front = free & _near(unknown)
     labels, n = ndimage.label(front, structure=np.ones((3, 3), dtype=bool))
     out: list[Frontier] = []
     if n == 0:
@@ -178,7 +187,7 @@ def score_frontiers(
     unk = (~occ.explored[rs, cs]).astype(np.float32)
     gain_map = ndimage.uniform_filter(unk, size=2 * k + 1, mode="constant") * (2 * k + 1) ** 2
     for f in frontiers:
-        d = np.array([field_from_agent.at(p) for p in f.cells_xy])
+        d = field_from_agent.at_many(f.cells_xy)
         if np.isfinite(d).any():
             j = int(np.argmin(d))
             f.xy, f.dist_m = f.cells_xy[j], float(d[j])

@@ -62,6 +62,19 @@ class DistanceField:
         r, c = self.coarse(xy)
         return float(self.dist[r, c]) if self.inside(r, c) else math.inf
 
+    def at_many(self, xy: np.ndarray) -> np.ndarray:
+        """(n,) field values (metres) at (n, 2) episode (x, y): :meth:`at` of each point."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        k = self.n // 2
+        col = np.floor(xy[:, 0] / self.cell_m).astype(np.int64) + k
+        row = np.floor(xy[:, 1] / self.cell_m).astype(np.int64) + k
+        r, c = (row - self.r0) // self.factor, (col - self.c0) // self.factor
+        h, w = self.dist.shape
+        ok = (r >= 0) & (r < h) & (c >= 0) & (c < w)
+        out = np.full(len(xy), math.inf)
+        out[ok] = self.dist[r[ok], c[ok]]
+        return out
+
 
 def disk(k: int) -> np.ndarray:
     """Boolean disc (2k + 1, 2k + 1) of radius ``k`` cells (a dilation structure).

@@ -83,7 +83,9 @@ class FrontierExplorer:
             if reached:  # looked from there already: never pick it again
                 self.bad.append(self.xy.copy())
         fr = find_frontiers(occ, min_size=self.min_cells)
-        fr = [f for f in fr if not any(np.hypot(*(f.xy - b)) < 0.5 for b in self.bad)]
+        if self.bad:
+            bad = np.asarray(self.bad, dtype=np.float64).reshape(-1, 2)
+            fr = [f for f in fr if not (np.hypot(*(f.xy - bad).T) < 0.5).any()]
         self.selected_step = step
         if not fr:
             self.xy = None
