@@ -14,22 +14,10 @@ exist in AFTER). Prints one line per file and exits 1 on any difference.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from t2nav.evaluation.runs.provenance import compare_lines, line_key
-
-
-def read_lines(path: Path) -> list[dict]:
-    """The JSON objects of a result file, one per non-empty line."""
-    out = []
-    for i, text in enumerate(path.read_text().splitlines()):
-        if text.strip():
-            try:
-                out.append(json.loads(text))
-            except json.JSONDecodeError as e:
-                raise ValueError(f"{path}: line {i + 1} is not JSON ({e})") from e
-    return out
+from t2nav.evaluation.runs.rehash import read_json_lines as read_lines
 
 
 def compare_files(before: Path, after: Path) -> list[str]:

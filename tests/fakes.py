@@ -368,3 +368,15 @@ def house_lines(cfg, succ, houses, perception="learned"):
         )
         for i, (s, h) in enumerate(zip(succ, houses))
     ]
+
+
+def corridor(west_m: float, east_m: float) -> OccupancyMap:
+    """A known corridor 1.2 m wide along x from ``-west_m`` to ``east_m`` (walls at y = +-0.6),
+    unknown beyond both ends: its frontiers are the two ends."""
+    occ = OccupancyMap(cell_m=0.05, size_m=30.0)
+    r0, c0 = occ.to_cell((-west_m, -0.6))
+    r1, c1 = occ.to_cell((east_m - 0.01, 0.6))
+    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ.free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
+    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
+    return occ

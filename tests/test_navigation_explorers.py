@@ -5,11 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fakes import room_with_two_openings
+from fakes import corridor, room_with_two_openings
 
 from t2nav.core.registry import lookup
 from t2nav.mapping.frontiers import Blacklist
-from t2nav.mapping.occupancy import OccupancyMap
 from t2nav.navigation.config import NavigatorConfig
 from t2nav.navigation.exploration import FrontierExplorer
 from t2nav.navigation.planner import Planner
@@ -21,18 +20,6 @@ from t2nav.navigation.unigoal import (
 )
 
 NONE_XY, NONE_W = np.zeros((0, 2)), np.zeros(0)
-
-
-def corridor(west_m: float, east_m: float) -> OccupancyMap:
-    """A known corridor 1.2 m wide along x from ``-west_m`` to ``east_m`` (walls at y = +-0.6),
-    unknown beyond both ends: its frontiers are the two ends."""
-    occ = OccupancyMap(cell_m=0.05, size_m=30.0)
-    r0, c0 = occ.to_cell((-west_m, -0.6))
-    r1, c1 = occ.to_cell((east_m - 0.01, 0.6))
-    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
-    occ.free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
-    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
-    return occ
 
 
 def unigoal(**kw) -> UniGoalExplorer:

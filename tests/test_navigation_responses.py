@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from fakes import room_with_two_openings
+from fakes import corridor, room_with_two_openings
 
 from t2nav.agent.config import AgentConfig
 from t2nav.agent.oracles import AgentOracle
@@ -27,18 +27,6 @@ from t2nav.perception.config import DetectorConfig
 
 NONE_XY, NONE_W = np.zeros((0, 2)), np.zeros(0)
 RESULTS = Path(__file__).resolve().parents[1] / "data" / "results"
-
-
-def corridor(west_m, east_m):
-    from t2nav.mapping.occupancy import OccupancyMap
-
-    occ = OccupancyMap(cell_m=0.05, size_m=30.0)
-    r0, c0 = occ.to_cell((-west_m, -0.6))
-    r1, c1 = occ.to_cell((east_m - 0.01, 0.6))
-    occ.explored[r0 : r1 + 1, c0 : c1 + 1] = True
-    occ.free_seen[r0 : r1 + 1, c0 : c1 + 1] = True
-    occ.obstacle[r0, c0 : c1 + 1] = occ.obstacle[r1, c0 : c1 + 1] = True
-    return occ
 
 
 def loop(step=50, matched=(1.2, 0.0), conf=1.0, pose=(0.3, 0.0), cycle=None):

@@ -32,7 +32,7 @@ from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION, config_hash, dum
 from t2nav.evaluation.runs.resolved import agent_of, config_path, read_resolved
 from t2nav.worlds.config import WorldConfig
 
-__all__ = ["rehash_file", "rehash_run"]
+__all__ = ["read_json_lines", "rehash_file", "rehash_run"]
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -41,7 +41,17 @@ def _write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _read_lines(path: Path) -> list[dict[str, Any]]:
+def read_json_lines(path: str | os.PathLike) -> list[dict[str, Any]]:
+    """The JSON objects of a file of JSON lines, whatever their schema (blank lines skipped).
+
+    Raises
+    ------
+    ValueError
+        A line that is not JSON (the message names the file and line).
+
+    Introduced in notebook 06.
+    """
+    path = Path(path)
     out = []
     for i, raw in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         if raw.strip():
@@ -68,7 +78,7 @@ def rehash_file(path: str | os.PathLike) -> tuple[bool, list[str]]:
     Introduced in notebook 06.
     """
     path = Path(path)
-    lines = _read_lines(path)
+    lines = read_json_lines(path)
     yaml_path = config_path(path)
     if not lines:
         return False, [f"{path}: no lines"]
