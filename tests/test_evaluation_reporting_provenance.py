@@ -80,7 +80,7 @@ def test_caption_lists_disagreeing_commits_and_unequal_runs():
     text = provenance_of({"baseline": base, "full": full}).text()
     assert text == (
         "Source: embedded/val, 2 runs (oracle: baseline, full) of 2-4 episodes, not all the"
-        f" same (4 episodes in 1 houses over all runs); 6 lines of 2 different commits: {A}"
+        f" same (4 episodes in 1 house over all runs); 6 lines of 2 different commits: {A}"
         f" (5 lines), {B} (1 lines), 1 of them from a dirty tree. Intervals: none."
     )
     unknown = _lines("full", [1], commit=None, tree_clean=None)
@@ -96,7 +96,7 @@ def test_table_prints_its_provenance_in_all_three_formats():
     t = Table(["a", "b"], [["1", "2"]], "Cap", ["note"], provenance=prov)
     said = prov.text()
     assert t.to_markdown().startswith(f"**Cap**\n\n{said}\n\n| a | b |")
-    assert "\\caption{Cap. Source: embedded/val, 1 run (oracle: full), the same 1 episodes" in (
+    assert "\\caption{Cap. Source: embedded/val, 1 run (oracle: full), the same 1 episode" in (
         t.to_latex()
     )
     assert "95\\% house-clustered" in t.to_latex() and t.to_latex().count("note.") == 1

@@ -125,7 +125,8 @@ def test_reproduce_fast_learned_path_with_a_stand_in_detector(tmp_path, capsys, 
     run = tmp_path / "embedded_ci"
     _check_run(run, "learned", 1)
     _check_run(run, "oracle", 1)
-    header = (run / "tables" / "table2.md").read_text().splitlines()[2]
+    rows = (run / "tables" / "table2.md").read_text().splitlines()
+    header = next(r for r in rows if r.startswith("| Configuration"))
     assert header.index("N (learned)") < header.index("N (oracle)")  # side by side
 
 

@@ -118,7 +118,7 @@ class Provenance:
         listed = "; ".join(f"{p}: {', '.join(cs)}" for p, cs in by_p.items())
         n_runs = len(self.runs)
         head = f"{n_runs} run{'s' if n_runs != 1 else ''} ({listed})"
-        where = f"{self.episodes} episodes in {self.houses} houses"
+        where = f"{_count(self.episodes, 'episode')} in {_count(self.houses, 'house')}"
         if self.same_episodes:
             return f"{head}, {'each of ' if n_runs > 1 else ''}the same {where}"
         sizes = sorted(e for _, _, e, _ in self.runs)
@@ -249,3 +249,8 @@ def bootstrap_intervals(
 def _ordered(p_runs: dict) -> list[str]:
     known = [c for c in RUN_CONFIGS if c in p_runs]
     return known + sorted(c for c in p_runs if c not in known)
+
+
+def _count(n: int, noun: str) -> str:
+    """``"1 episode"``, ``"240 episodes"``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
