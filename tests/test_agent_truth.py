@@ -224,6 +224,9 @@ def test_the_recognition_oracle_gives_a_learned_agent_goal_masks_not_truth():
     assert leaks(agent, world) == [] and other_holders(world) == []
 
 
+@pytest.mark.skipif(
+    not _has("torch"), reason="the default crop encoder (EfficientNet-Lite0) needs torch"
+)
 def test_the_oracle_agent_gets_the_truth_through_its_channel():
     agent, world, line = _run("full", "oracle")
     assert agent.reads_ids is True and isinstance(agent.truth, TruthChannel)
