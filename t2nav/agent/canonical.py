@@ -23,12 +23,15 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
+from t2nav.agent.rule2_leaves import RULE2_LEAVES
+
 __all__ = [
     "ACTS_ONLY_WITH",
     "BEFORE",
     "EXECUTION_FIELDS",
     "FLAT_FIELDS",
     "SWITCHED",
+    "before_value",
     "canonical_view",
     "missing_as_before",
     "inert",
@@ -120,21 +123,10 @@ SWITCHED = {
 #: Sections kept whole in the view (as the old configuration nested them).
 WHOLE = ("term", "tslc")
 
-#: Fields added to the whole sections since (issue 27's readings and TSLC mode): left out of
-#: the nested dict, they enter as ``"<section>.<field>"`` only where they differ from their
-#: default, like any later field, so that every earlier view stays.
-ADDED_TO_WHOLE = {
-    "term": (
-        "reading",
-        "view_move_m",
-        "view_turn_deg",
-        "gate_views",
-        "gate_agree_score",
-        "twin_high_score",
-        "twin_margin",
-    ),
-    "tslc": ("segment_poses",),
-}
+#: The leaves benchmark v3 ran with (rule 2 was defined on them): a field of a whole section
+#: outside them came later and enters as ``"<section>.<field>"`` only where it differs from
+#: :func:`before_value`, so every earlier view stays.
+V3_LEAVES = frozenset(RULE2_LEAVES)
 
 
 def _plain(obj: Any) -> Any:
@@ -161,6 +153,15 @@ def _default(f: dataclasses.Field) -> Any:
     return dataclasses.MISSING
 
 
+def before_value(section: str | None, f: dataclasses.Field) -> Any:
+    """The value of field ``f`` (of ``section``; None: of AgentConfig itself) that reproduces
+    the behaviour before it existed: its :data:`BEFORE` entry, else its default.
+
+    Introduced in notebook 06.
+    """
+    return BEFORE.get((section, f.name), _default(f))
+
+
 def canonical_view(config) -> dict[str, Any]:
     """The canonical dict of an ``AgentConfig``: the old flat fields, ``term``, ``tslc``, and
     any later field that differs from its default.
@@ -184,11 +185,12 @@ def canonical_view(config) -> dict[str, Any]:
     for section in WHOLE:
         value = getattr(config, section)
         out[section] = _plain(value)
-        for name in ADDED_TO_WHOLE.get(section, ()):
-            del out[section][name]
-            g = next(h for h in dataclasses.fields(value) if h.name == name)
-            if getattr(value, name) != BEFORE.get((section, name), _default(g)):
-                out[f"{section}.{name}"] = _plain(getattr(value, name))
+        for g in dataclasses.fields(value):  # fields added since v3 leave the nested dict
+            if f"{section}.{g.name}" in V3_LEAVES:
+                continue
+            del out[section][g.name]
+            if getattr(value, g.name) != before_value(section, g):
+                out[f"{section}.{g.name}"] = _plain(getattr(value, g.name))
     for f in dataclasses.fields(config):
         value = getattr(config, f.name)
         if f.name in WHOLE or (None, f.name) in mapped:
@@ -197,7 +199,7 @@ def canonical_view(config) -> dict[str, Any]:
             for g in dataclasses.fields(value):
                 if (f.name, g.name) in mapped or (f.name, g.name) in EXECUTION_FIELDS:
                     continue
-                before = BEFORE.get((f.name, g.name), _default(g))
+                before = before_value(f.name, g)
                 switch = SWITCHED.get((f.name, g.name))
                 if switch is not None and getattr(value, switch[0]) == switch[1]:
                     continue
@@ -208,7 +210,7 @@ def canonical_view(config) -> dict[str, Any]:
                 out[f.name] = value
         elif inert(config, None, f.name):
             continue
-        elif value != BEFORE.get((None, f.name), _default(f)):
+        elif value != before_value(None, f):
             out[f.name] = _plain(value)
     return out
 

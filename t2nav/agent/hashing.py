@@ -28,7 +28,7 @@ import hashlib
 from pathlib import Path
 from typing import Any
 
-from t2nav.agent.canonical import BEFORE, EXECUTION_FIELDS, canonical_view, inert
+from t2nav.agent.canonical import EXECUTION_FIELDS, before_value, canonical_view, inert
 from t2nav.agent.rule2_leaves import RULE2_LEAVES
 from t2nav.perception.components import NETWORK_DETECTORS
 
@@ -94,21 +94,11 @@ def _leaves(obj: Any, prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def _before(config: Any, key: str) -> Any:
+def _before(config: Any, section: str | None, name: str) -> Any:
     """The value of a leaf added after rule 2 that reproduces the behaviour before it."""
-    section, _, name = key.rpartition(".")
-    if (section or None, name) in BEFORE:
-        return BEFORE[(section or None, name)]
-    holder = config if not section else getattr(config, section)
+    holder = config if section is None else getattr(config, section)
     f = next(g for g in dataclasses.fields(holder) if g.name == name)
-    if f.default is not dataclasses.MISSING:
-        return f.default
-    return f.default_factory()  # type: ignore[misc]
-
-
-def _split(key: str) -> tuple[str | None, str]:
-    section, _, name = key.rpartition(".")
-    return section or None, name
+    return before_value(section, f)
 
 
 def resolved_view(config) -> dict[str, Any]:
@@ -140,7 +130,10 @@ def resolved_view(config) -> dict[str, Any]:
             continue
         if key in known:
             out[key] = value
-        elif value != _before(res, key) and not inert(res, *_split(key)):
+            continue
+        section, _, name = key.rpartition(".")
+        section = section or None
+        if value != _before(res, section, name) and not inert(res, section, name):
             out[key] = value
     identity = weights_identity(res.detector)
     out["detector.weights_identity"] = identity
