@@ -29,6 +29,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "set verify_score and TSLC's settings on the train split",
     ),
     "reid": ("t2nav.evaluation.cli.reid", "measure re-identification candidates on train pairs"),
+    "study": ("t2nav.evaluation.cli.study", "the readings study's train stages (issue 27)"),
     "course": ("t2nav.course.cli", "build the course as HTML; check the exercises' shape"),
 }
 

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from t2nav.core import registry
+from t2nav.evaluation.study import protocol
 from t2nav.memory import TeRMConfig
 from t2nav.memory.beliefs import CandidateBeliefs
-from t2nav.memory.config import CALIBRATE, READING_GRIDS
+from t2nav.memory.config import CALIBRATE
 
 GAMMA, HALF = 0.95, 0.5  # the paper's gamma; exp(-lam * Delta) with Delta = 0.5, lam = 2 ln 2
 OBJECT = np.array([4.0, 0.0, 0.5])
@@ -44,10 +45,13 @@ def test_the_four_readings_are_registered_and_frame_mean_is_the_default():
     with pytest.raises(ValueError, match="gate_views"):
         TeRMConfig(gate_views=0)
     assert CALIBRATE == ("tau", "lam", "alpha", "sigma_p_m")
-    assert set(READING_GRIDS) == set(registry.names("term_reading"))
-    for grid in READING_GRIDS.values():  # every axis is a field and keeps its default
-        for name, values in grid.items():
-            assert getattr(TeRMConfig(), name) in values
+    # the study runs every registered reading, and each group keeps every default
+    groups = {g.split(".", 1)[1]: s for g, s in protocol.STAGE1.items() if s["module"] == "term"}
+    assert set(groups) == set(registry.names("term_reading"))
+    for spec in groups.values():
+        for name in {k for _, over in spec["candidates"] for k in over if k != "term.reading"}:
+            values = {over.get(name) for _, over in spec["candidates"]}
+            assert getattr(TeRMConfig(), name.split(".", 1)[1]) in values
 
 
 def test_frame_mean_passes_the_twin_and_rejects_the_goal():

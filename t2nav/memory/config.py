@@ -26,8 +26,8 @@ paper; the kit's values and their reasons:
   :mod:`t2nav.memory.gates`); the default is today's arithmetic. The view_evidence distances
   (1 m, 30 deg) are about four forward steps and one turn's worth of bearing; the gate and twin
   values are starting points (``approach_score``'s 0.2 for agreeing; 0.4 just under the verify
-  thresholds 0.475 / 0.525 for a high rival). None is tuned: :data:`READING_GRIDS` states the
-  grid the study runs on train.
+  thresholds 0.475 / 0.525 for a high rival). None is tuned here: the readings study's
+  protocol (:mod:`t2nav.evaluation.study.protocol`) states the grid it runs on train.
 """
 
 from __future__ import annotations
@@ -83,32 +83,5 @@ class TeRMConfig:
 #: them on train for each reading (issue 27 part 3). Values are today's defaults.
 CALIBRATE = ("tau", "lam", "alpha", "sigma_p_m")
 
-#: The stated grid per reading (``term.`` field -> values), to run on train only; nothing here
-#: has run. Each grid keeps the defaults among its values; sizes 9, 18, 4 and 9. The agent feeds
-#: TeRM goal-label candidates only, where alpha, tau and sigma_p act together through the link
-#: radius ``sigma_p ln((1 - alpha) / (tau - alpha))`` (0.80 m by default,
-#: :func:`t2nav.memory.link_radius`): the sigma_p axis spans it (0.40, 0.80, 1.61 m), so alpha and
-#: tau stay at 0.5 and 0.6 (tau = 0.5 would link every same-label pair, at any distance).
-READING_GRIDS = {
-    "frame_mean": {
-        "tau": (0.6,),
-        "alpha": (0.5,),
-        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
-        "sigma_p_m": (0.25, 0.5, 1.0),
-    },
-    "view_evidence": {
-        "tau": (0.6,),
-        "alpha": (0.5,),
-        "lam": (math.log(2.0), 2.0 * math.log(2.0), 4.0 * math.log(2.0)),
-        "sigma_p_m": (0.5, 1.0),
-        "view_move_m": (0.5, 1.0, 2.0),
-    },
-    "multiview_gate": {
-        "gate_views": (2, 3),
-        "gate_agree_score": (0.2, 0.35),
-    },
-    "twin_aware": {
-        "twin_high_score": (0.3, 0.4, 0.5),
-        "twin_margin": (0.05, 0.1, 0.2),
-    },
-}
+#: The grid each reading runs on in the readings study is stated in
+#: :mod:`t2nav.evaluation.study.protocol` (``STAGE1``), fixed before any of its runs.

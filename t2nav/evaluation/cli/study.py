@@ -1,0 +1,186 @@
+"""``t2nav study``: the readings study's train stages, by its pre-registered protocol.
+
+- ``t2nav study plan`` prints the protocol (:mod:`t2nav.evaluation.study.protocol`): groups,
+  candidates, subset and rule.
+- ``t2nav study stage1 --runs DIR --out FILE``: runs the reference and every stage-1 candidate
+  on the house-spanning train subset (wave 1, then wave 2 with its parents' winners), each into
+  ``DIR/<group>/<candidate>.jsonl`` through the evaluation's runner (resumable; a finished
+  folder is re-read without running anything), chooses by the rule and writes the record
+  (commits, episodes, grid, rule, every candidate's summary, the winners) to ``FILE`` after
+  every run, so an interrupted study loses nothing.
+
+``val`` is refused: the study never tunes on it. Introduced in notebook 08.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from t2nav.evaluation.runs import datasets
+from t2nav.evaluation.runs.gitinfo import run_provenance
+from t2nav.evaluation.runs.job import build_job
+from t2nav.evaluation.runs.runner import evaluate
+from t2nav.evaluation.study import protocol as P
+from t2nav.evaluation.study.select import RULE, choose, summarise
+from t2nav.evaluation.study.subset import spanning
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="t2nav study", description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("plan", help="print the pre-registered protocol")
+    s1 = sub.add_parser("stage1", help="choose each module's reading on train")
+    s1.add_argument("--runs", required=True, help="folder of the runs (resumed)")
+    s1.add_argument("--out", required=True, help="the selection record (JSON)")
+    s1.add_argument("--workers", type=int, default=2)
+    s1.add_argument("--split", default=P.SPLIT, help="train (default) or ci for a smoke run")
+    s1.add_argument("--per-house", type=int, default=P.PER_HOUSE)
+    s1.add_argument("--groups", default=None, help="comma-separated subset of the groups")
+    s1.add_argument("--max-steps", type=int, default=None, help="override the world's budget")
+    s1.add_argument("--no-progress", action="store_true")
+    return ap
+
+
+def _plan() -> int:
+    print(f"protocol version {P.PROTOCOL_VERSION}: {P.SPLIT}, {P.PER_HOUSE} episodes per house,")
+    print(f"perception {P.PERCEPTION}, explorer {P.EXPLORER}, today's thresholds")
+    print(f"rule: {RULE}")
+    print(f"reference: {P.REFERENCE[0]}")
+    for group, spec in P.STAGE1.items():
+        parent = f", inherits {spec['inherits']}'s winner" if spec["inherits"] else ""
+        print(f"{group} (config {spec['config']}, wave {spec['wave']}{parent}):")
+        for name, over in spec["candidates"]:
+            print(f"  {name:<22} {over}")
+    print(f"stage 2: {P.STAGE2}")
+    return 0
+
+
+class _Study:
+    """The stage-1 runs of one invocation, and the record they build."""
+
+    def __init__(self, args) -> None:
+        self.args = args
+        self.runs = Path(args.runs)
+        self.out = Path(args.out)
+        self.world = {} if args.max_steps is None else {"max_steps": args.max_steps}
+        self.dataset = datasets.load_dataset("embedded", args.split, None)
+        self.eps = spanning(self.dataset.episodes, args.per_house)
+        self.prov = run_provenance([self.runs, self.out.resolve().parent])
+        self.t0 = time.time()
+        self.record = {
+            "kind": "study_stage1",
+            "protocol_version": P.PROTOCOL_VERSION,
+            "split": args.split,
+            "perception": P.PERCEPTION,
+            "explorer": P.EXPLORER,
+            "thresholds": "today's (AgentConfig defaults)",
+            "per_house": args.per_house,
+            "episodes": len(self.eps),
+            "houses": len({e.scene_id for e in self.eps}),
+            "keys": [f"{e.scene_id}/{e.episode_id}" for e in self.eps],
+            "rule": RULE,
+            "started_from": self.prov.git_commit,
+            "reference": None,
+            "groups": {},
+            "chosen": {},
+        }
+
+    def run(self, config: str, overrides: dict, path: Path) -> dict:
+        job = build_job(
+            config, "embedded", self.args.split, 0, self.world, overrides, perception=P.PERCEPTION
+        )
+        lines = evaluate(
+            job,
+            self.eps,
+            path,
+            workers=self.args.workers,
+            distractors=datasets.distractors_for("embedded", self.dataset),
+            data_hashes=datasets.data_hashes_for("embedded", self.dataset),
+            progress=not self.args.no_progress,
+            provenance=self.prov,
+        )
+        row = summarise(lines)
+        row.update(
+            config=config,
+            overrides=overrides,
+            file=str(path),
+            commit=",".join(sorted({str(ln["git_commit"]) for ln in lines})),
+            tree_clean=all(ln["tree_clean"] is True for ln in lines),
+            config_hash=",".join(sorted({str(ln["config_hash"]) for ln in lines})),
+        )
+        return row
+
+    def save(self) -> None:
+        rows = [self.record["reference"]] if self.record["reference"] else []
+        for g in self.record["groups"].values():
+            rows += g["candidates"]
+        self.record["commits"] = sorted({c for r in rows for c in r["commit"].split(",")})
+        self.record["tree_clean"] = all(r["tree_clean"] for r in rows)
+        self.record["wall_s"] = round(time.time() - self.t0, 1)
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        self.out.write_text(json.dumps(self.record, indent=1))
+
+    def group(self, name: str) -> dict:
+        spec = P.STAGE1[name]
+        inherited = None
+        if spec["inherits"] is not None:
+            parent = self.record["groups"].get(spec["inherits"])
+            if parent is None:
+                raise SystemExit(f"t2nav study: {name} needs {spec['inherits']} run first")
+            inherited = parent["candidates"][parent["winner"]]["overrides"]
+        rows = []
+        for cand, over in P.candidates(name, inherited):
+            row = self.run(spec["config"], over, self.runs / name / f"{cand}.jsonl")
+            rows.append({"name": cand, **row})
+            print(f"{name}/{cand}: SR {100 * row['sr']:.1f} SPL {100 * row['spl']:.1f}", flush=True)
+            self.record["groups"][name] = {"module": spec["module"], "candidates": rows}
+            self.save()
+        win = choose(rows)
+        self.record["groups"][name] = {"module": spec["module"], "candidates": rows, "winner": win}
+        self.save()
+        return self.record["groups"][name]
+
+
+def _stage1(args) -> int:
+    if args.split == "val":
+        raise SystemExit("t2nav study: never tune on val; stage 1 runs on train (or ci)")
+    study = _Study(args)
+    wanted = list(P.STAGE1) if args.groups is None else args.groups.split(",")
+    unknown = [g for g in wanted if g not in P.STAGE1]
+    if unknown:
+        raise SystemExit(f"t2nav study: unknown groups {unknown}; see 't2nav study plan'")
+    ref_name, ref_over = P.REFERENCE
+    ref = study.run(
+        ref_name,
+        {"navigator.explorer": P.EXPLORER, **ref_over},
+        study.runs / "reference" / f"{ref_name}.jsonl",
+    )
+    study.record["reference"] = {"name": ref_name, **ref}
+    study.save()
+    for wave in (1, 2):
+        for name in wanted:
+            if P.STAGE1[name]["wave"] == wave:
+                study.group(name)
+    for module in ("term", "tslc"):
+        groups = [g for g, v in study.record["groups"].items() if v["module"] == module]
+        if len(groups) == sum(P.STAGE1[g]["module"] == module for g in P.STAGE1):
+            winners = [
+                study.record["groups"][g]["candidates"][study.record["groups"][g]["winner"]]
+                for g in groups
+            ]
+            i = choose(winners)
+            study.record["chosen"][module] = {"group": groups[i], **winners[i]}
+    study.save()
+    print(json.dumps({m: (c["group"], c["name"]) for m, c in study.record["chosen"].items()}))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``t2nav study``. Introduced in notebook 08."""
+    args = _parser().parse_args(argv)
+    if args.cmd == "plan":
+        return _plan()
+    return _stage1(args)

@@ -1,0 +1,104 @@
+"""The readings study's protocol, subset and selection rule (issue 27)."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import pytest
+
+from t2nav.evaluation.study import protocol as P
+from t2nav.evaluation.study.select import choose, summarise
+from t2nav.evaluation.study.subset import spanning
+
+
+def _ep(scene, i, cat="chair", lookalike=False):
+    return SimpleNamespace(
+        scene_id=scene, episode_id=str(i), object_category=cat, info={"lookalike": lookalike}
+    )
+
+
+def test_spanning_takes_both_flags_in_every_house():
+    eps = [_ep("a", i, lookalike=i < 4) for i in range(10)] + [_ep("b", i) for i in range(2)]
+    out = spanning(eps, 3)
+    a = [e for e in out if e.scene_id == "a"]
+    assert len(a) == 3 and len([e for e in out if e.scene_id == "b"]) == 2
+    # order (flag, category, id): non-look-alike 4..9 first, then look-alike 0..3
+    assert [e.episode_id for e in a] == ["3", "4", "8"]  # positions 9, 0, 4 of 10, by id
+    assert {e.info["lookalike"] for e in a} == {False, True}
+
+
+def test_spanning_rejects_zero():
+    with pytest.raises(ValueError, match="per_house"):
+        spanning([_ep("a", 0)], 0)
+
+
+def test_choose_ties_within_one_episode_go_to_spl():
+    rows = [
+        {"sr": 0.50, "spl": 0.20, "n": 100},
+        {"sr": 0.51, "spl": 0.10, "n": 100},  # best SR, one episode ahead: ties
+        {"sr": 0.495, "spl": 0.30, "n": 100},  # within 1/100 of 0.51? 0.015 behind: no
+    ]
+    assert choose(rows) == 0
+    rows[0]["spl"] = 0.05
+    assert choose(rows) == 1
+    rows.append({"sr": 0.53, "spl": 0.0, "n": 100})  # two episodes ahead of all
+    assert choose(rows) == 3
+
+
+def test_choose_exact_tie_goes_to_first_and_counts_must_match():
+    assert choose([{"sr": 0.5, "spl": 0.2, "n": 10}, {"sr": 0.5, "spl": 0.2, "n": 10}]) == 0
+    with pytest.raises(ValueError, match="different episode counts"):
+        choose([{"sr": 0.5, "spl": 0.2, "n": 10}, {"sr": 0.5, "spl": 0.2, "n": 11}])
+
+
+def test_summarise_counts():
+    lines = [
+        {"scene_id": "a", "success_1m": True, "spl_1m": 0.5, "steps": 10, "stop_kind": "verified"},
+        {
+            "scene_id": "b",
+            "success_1m": False,
+            "spl_1m": 0.0,
+            "steps": 30,
+            "stop_kind": "none",
+            "failure": "stopped_at_lookalike",
+        },
+    ]
+    s = summarise(lines)
+    assert (s["n"], s["houses"], s["sr"], s["spl"], s["twin_stops"], s["steps"]) == (
+        2,
+        2,
+        0.5,
+        0.25,
+        1,
+        40,
+    )
+
+
+def test_wave_two_inherits_the_parent_winner_and_the_explorer():
+    parent = {"term.lam": 9.0, "term.sigma_p_m": 2.0, "term.view_move_m": 0.5, "term.reading": "x"}
+    runs = P.candidates("term.twin_aware", parent)
+    assert len(runs) == 3
+    for _, over in runs:
+        assert over["navigator.explorer"] == "unigoal"
+        assert (over["term.lam"], over["term.sigma_p_m"], over["term.view_move_m"]) == (
+            9.0,
+            2.0,
+            0.5,
+        )
+        assert over["term.reading"] == "twin_aware"
+    with pytest.raises(ValueError, match="inherits"):
+        P.candidates("term.twin_aware")
+    with pytest.raises(ValueError, match="study group"):
+        P.candidates("nope")
+
+
+def test_every_candidate_builds_a_valid_configuration():
+    from t2nav.evaluation.runs.job import build_job
+
+    parent = P.candidates("term.view_evidence")[0][1]
+    for group, spec in P.STAGE1.items():
+        inherited = parent if spec["inherits"] else None
+        for _, over in P.candidates(group, inherited):
+            job = build_job(spec["config"], "embedded", "ci", 0, {}, over, perception="oracle")
+            assert job.agent_config.navigator.explorer == "unigoal"
+    assert P.VERIFY_GRID[0] == 0.3 and P.VERIFY_GRID[-1] == 0.8 and len(P.VERIFY_GRID) == 21
