@@ -163,3 +163,27 @@ def test_a_reading_enters_the_hashes_only_where_it_differs():
     assert other.canonical_view(rule=1)["term.reading"] == "view_evidence"
     assert "term.reading" not in resolved_view(base)
     assert resolved_view(other)["term.reading"] == "view_evidence"
+
+
+@pytest.mark.parametrize("reading", ["frame_mean", "view_evidence", "multiview_gate"])
+def test_stop_bound_is_the_threshold_where_stop_ok_flips(reading):
+    """A run at verify = inf replays any threshold exactly: stop_ok(tau) == (bound >= tau)."""
+    goal = approach(reading, 0.30, 0.80, gate_views=3)
+    for close in (0.2, 0.5, 0.8):
+        bound = goal.stop_bound(1, close)
+        expected = math.inf if reading in ("frame_mean", "view_evidence") else close
+        assert bound == expected
+        for tau in (0.1, 0.3, 0.45, 0.5, 0.55, 0.9):
+            assert goal.stop_ok(1, close, tau) is (bound >= tau)
+    lonely = approach("multiview_gate", 0.30, 0.80, gate_views=4)  # 3 views agree, 4 needed
+    assert lonely.stop_bound(1, 0.8) == -math.inf
+
+
+def test_twin_aware_bound_does_not_depend_on_the_threshold():
+    b = CandidateBeliefs(True, TeRMConfig(reading="twin_aware"))
+    cam = np.array([0.0, 0.0])
+    twin, goal = np.array([0.0, 3.0, 0.5]), np.array([0.0, -3.0, 0.5])
+    b.update(0, [(7, twin, FAR, "chair", 0.70), (8, goal, CLOSE, "chair", 0.75)], camera_xy=cam)
+    assert b.stop_bound(8, 0.75) == -math.inf  # 0.75 < 0.70 + 0.1
+    assert b.stop_bound(8, 0.85) == math.inf
+    assert CandidateBeliefs(False, TeRMConfig()).stop_bound(8, 0.1) == math.inf  # TeRM off

@@ -171,3 +171,21 @@ def test_threshold_replay_is_exact():
         assert (len(o.actions) - 1 if o.stopped else None) == t
         assert o.agent.stop_kind == kind
         assert ok == (o.stopped and world.geodesic_distance_to_goal(o.positions[-1]) < 1.0)
+
+
+def test_judge_with_a_bound_and_its_replay_agree():
+    """The history keeps min(score, bound): replaying a threshold gives the live decision."""
+    import math
+
+    from t2nav.navigation.verification import Verifier, replay_threshold
+
+    cases = [(0.7, 0.6), (0.7, -math.inf), (0.5, math.inf), (0.4, 0.9)]
+    for tau in (0.3, 0.45, 0.55, 0.65, 0.75):
+        for score, bound in cases:
+            v = Verifier(tau, 3)
+            _, kind = v.judge(5, 1, score, False, bound=bound)
+            live = kind == "verified"
+            _, replay_kind, _ = replay_threshold(
+                [(t, s, fg, 0.5) for t, _, s, fg in v.history], tau
+            )
+            assert live is (replay_kind == "verified") is (score >= tau and bound >= tau)

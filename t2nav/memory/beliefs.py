@@ -27,6 +27,8 @@ Introduced in notebook 05.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from t2nav.core.registry import lookup
@@ -107,6 +109,17 @@ class CandidateBeliefs:
         if not self.use_term:
             return True
         return bool(self.reading.stop_ok(node_id, close_score, threshold))
+
+    def stop_bound(self, node_id: int, close_score: float) -> float:
+        """The highest verify threshold at which the reading lets STOP at ``node_id`` go ahead
+        (``inf`` without TeRM and for frame_mean;
+        :meth:`t2nav.memory.readings.TeRMReading.stop_bound`).
+
+        Introduced in notebook 01.
+        """
+        if not self.use_term:
+            return math.inf
+        return float(self.reading.stop_bound(node_id, close_score))
 
     def update(self, step: int, observations, camera_xy=None) -> dict[int, float]:
         """Fold one step's per-view scores in.

@@ -21,6 +21,8 @@ Introduced in notebook 01.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from t2nav.memory.readings import ViewEvidence
@@ -45,11 +47,12 @@ class MultiviewGate(ViewEvidence):
         scores = np.array([v.score for v in views])
         return int(np.sum(linked & (scores >= self.config.gate_agree_score)))
 
-    def stop_ok(self, node_id: int, close_score: float, threshold: float) -> bool:
-        """``close_score >= threshold`` and :meth:`agreeing_views` ``>= gate_views``."""
-        if not float(close_score) >= float(threshold):
-            return False
-        return self.agreeing_views(node_id) >= int(self.config.gate_views)
+    def stop_bound(self, node_id: int, close_score: float) -> float:
+        """``close_score`` when :meth:`agreeing_views` ``>= gate_views``, else ``-inf``: STOP at
+        a threshold needs the close score at or above it and k agreeing views."""
+        if self.agreeing_views(node_id) >= int(self.config.gate_views):
+            return float(close_score)
+        return -math.inf
 
 
 class TwinAware(ViewEvidence):
@@ -82,13 +85,14 @@ class TwinAware(ViewEvidence):
                 out[node] = float(score)
         return out
 
-    def stop_ok(self, node_id: int, close_score: float, threshold: float) -> bool:
-        """True without a rival scoring >= twin_high_score; else ``close_score`` must beat
-        the best high rival by ``twin_margin``. Records ``close_score`` for later rivals."""
+    def stop_bound(self, node_id: int, close_score: float) -> float:
+        """``inf`` without a rival scoring >= twin_high_score, or when ``close_score`` beats the
+        best high rival by ``twin_margin``; else ``-inf`` (the condition does not depend on
+        the threshold). Records ``close_score`` for later rivals."""
         close = float(close_score)
         self._close[int(node_id)] = close
         cfg = self.config
         high = [s for s in self.rival_scores(node_id).values() if s >= cfg.twin_high_score]
-        if not high:
-            return True
-        return close >= max(high) + cfg.twin_margin
+        if not high or close >= max(high) + cfg.twin_margin:
+            return math.inf
+        return -math.inf

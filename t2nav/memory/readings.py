@@ -121,13 +121,21 @@ class TeRMReading:
             self._track[tid] = (b, m + 1.0)
         return b
 
-    def stop_ok(self, node_id: int, close_score: float, threshold: float) -> bool:
-        """Whether STOP at ``node_id`` may go ahead, beside ``belief >= threshold``.
+    def stop_bound(self, node_id: int, close_score: float) -> float:
+        """The highest verify threshold at which STOP at ``node_id`` may go ahead, beside
+        ``belief >= threshold``: ``inf`` when the reading never objects, ``-inf`` when it
+        objects at every threshold. Call it once per judged view (a reading may record it).
 
         ``close_score`` is the fresh per-view score of the close, re-encoded view. frame_mean
-        never objects.
+        never objects. A replay of a run at ``verify_score = inf`` passes threshold ``tau``
+        exactly when ``min(belief, bound) >= tau``
+        (:func:`t2nav.navigation.verification.replay_threshold`).
         """
-        return True
+        return math.inf
+
+    def stop_ok(self, node_id: int, close_score: float, threshold: float) -> bool:
+        """Whether STOP at ``node_id`` may go ahead at ``threshold`` (``stop_bound >= it``)."""
+        return bool(self.stop_bound(node_id, close_score) >= float(threshold))
 
 
 #: frame_mean is the interface's own arithmetic.

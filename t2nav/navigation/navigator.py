@@ -259,9 +259,9 @@ class Navigator:
             turn = self.verifier.next_turn(node, self.sg.frame_hw[1])
             if self.verifier.was_viewed(self.target, step):
                 score = float(scores.get(self.target, 0.0))
-                gate = self._term_stop_ok(score)
+                bound = self._term_stop_bound(score)
                 check, kind = self.verifier.judge(
-                    step, self.target, score, self.final_guess, gate=gate
+                    step, self.target, score, self.final_guess, bound=bound
                 )
                 if kind is not None:
                     return Decision(Action.STOP, goal_xy, check, stop_kind=kind), check
@@ -286,12 +286,12 @@ class Navigator:
         action = self._go(approach_ring(goal_xy), ("target", self.target), pose, step)
         return Decision(action, goal_xy, check), check
 
-    def _term_stop_ok(self, score: float) -> bool:
-        """TeRM's reading's condition on STOP at the target (issue 27): its fresh close score
-        (this step's re-encoded view) against the verify threshold. Always True for
-        ``frame_mean`` and without TeRM, so the default agent's actions are today's."""
+    def _term_stop_bound(self, score: float) -> float:
+        """TeRM's reading's condition on STOP at the target (issue 27), from its fresh close
+        score (this step's re-encoded view): the highest verify threshold it allows. ``inf``
+        for ``frame_mean`` and without TeRM, so the default agent's actions are today's."""
         close = self.beliefs.view_score(self.target, score)
-        return self.beliefs.stop_ok(self.target, close, self.verifier.verify_score)
+        return self.beliefs.stop_bound(self.target, close)
 
     def _drop_target(self) -> None:
         self.rejected.add(self.target)

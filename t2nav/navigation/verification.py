@@ -24,6 +24,8 @@ Introduced in notebook 05.
 
 from __future__ import annotations
 
+import math
+
 from t2nav.core.contracts import Action
 from t2nav.core.record import Verification
 
@@ -106,18 +108,22 @@ class Verifier:
         return self.viewed == (int(node_id), int(step))
 
     def judge(
-        self, step: int, node_id: int, score: float, final_guess: bool, gate: bool = True
+        self, step: int, node_id: int, score: float, final_guess: bool, bound: float = math.inf
     ) -> tuple[Verification, str | None]:
         """The check of ``node_id`` at ``step`` with its re-encoded decision ``score``;
-        ``gate`` False (TeRM's reading objects, issue 27) fails a score that passes.
+        ``bound`` is the highest threshold TeRM's reading lets pass (issue 27; ``inf`` when it
+        never objects): a score that passes fails when ``verify_score > bound``. The history
+        keeps ``min(score, bound)``, which passes a replayed threshold exactly when this check
+        would have (:func:`replay_threshold`).
 
         Returns
         -------
         (Verification, stop kind): the kind is ``"verified"``, ``"final_guess"`` or None
         (rejected, no STOP).
         """
-        self.history.append((int(step), int(node_id), float(score), bool(final_guess)))
-        passed = bool(score >= self.verify_score) and bool(gate)
+        replay = min(float(score), float(bound))
+        self.history.append((int(step), int(node_id), replay, bool(final_guess)))
+        passed = bool(score >= self.verify_score) and bool(self.verify_score <= bound)
         ok = passed or bool(final_guess)
         check = Verification(int(step), int(node_id), round(float(score), 3), ok, bool(final_guess))
         kind = ("verified" if passed else "final_guess") if ok else None

@@ -2,6 +2,10 @@
 
 - ``t2nav study plan`` prints the protocol (:mod:`t2nav.evaluation.study.protocol`): groups,
   candidates, subset and rule.
+- ``t2nav study stage2 --stage1 REC --runs DIR --out FILE``: the headline configurations with
+  stage 1's readings at ``verify_score = inf`` under both perceptions, every verify threshold of
+  the protocol's grid replayed, the rule's choice per configuration and perception
+  (:mod:`t2nav.evaluation.study.stage2`).
 - ``t2nav study stage1 --runs DIR --out FILE``: runs the reference and every stage-1 candidate
   on the house-spanning train subset (wave 1, then wave 2 with its parents' winners), each into
   ``DIR/<group>/<candidate>.jsonl`` through the evaluation's runner (resumable; a finished
@@ -25,6 +29,7 @@ from t2nav.evaluation.runs.job import build_job
 from t2nav.evaluation.runs.runner import evaluate
 from t2nav.evaluation.study import protocol as P
 from t2nav.evaluation.study.select import RULE, choose, summarise
+from t2nav.evaluation.study.stage2 import run_stage2
 from t2nav.evaluation.study.subset import spanning
 
 
@@ -41,6 +46,13 @@ def _parser() -> argparse.ArgumentParser:
     s1.add_argument("--groups", default=None, help="comma-separated subset of the groups")
     s1.add_argument("--max-steps", type=int, default=None, help="override the world's budget")
     s1.add_argument("--no-progress", action="store_true")
+    s2 = sub.add_parser("stage2", help="each headline configuration's verify threshold on train")
+    s2.add_argument("--stage1", required=True, help="the stage-1 record (JSON)")
+    s2.add_argument("--runs", required=True, help="folder of the runs (resumed)")
+    s2.add_argument("--out", required=True, help="the stage-2 record (JSON)")
+    s2.add_argument("--workers", type=int, default=2)
+    s2.add_argument("--perceptions", default=None, help="comma-separated (default both)")
+    s2.add_argument("--no-progress", action="store_true")
     return ap
 
 
@@ -183,4 +195,18 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.cmd == "plan":
         return _plan()
+    if args.cmd == "stage2":
+        perceptions = None if args.perceptions is None else args.perceptions.split(",")
+        try:
+            run_stage2(
+                args.stage1,
+                args.runs,
+                args.out,
+                args.workers,
+                perceptions,
+                progress=not args.no_progress,
+            )
+        except ValueError as err:
+            raise SystemExit(f"t2nav study stage2: {err}") from err
+        return 0
     return _stage1(args)
