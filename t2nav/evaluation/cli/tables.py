@@ -10,6 +10,14 @@ baseline, term, tslc, full and full-noguess (those present) and writes ``table1`
 ``table2_appendix`` (with a full-noguess run) and ``targets`` as ``.md``, ``.tex`` and
 ``.json``, and ``params.json``.
 ``--perception oracle|learned|both`` (default both: those present) picks the runs.
+
+``--study ROOT`` instead reads a study, ``<ROOT>/<perception>/<explorer>/<name>.jsonl`` with
+each file's resolved YAML (:mod:`t2nav.evaluation.runs.study`), and writes the specification
+table (``specification``, also as ``.csv``) and Table II on both explorers
+(``table2_explorers``) with ``study_params.json`` to ``--out`` (default ``<ROOT>/tables``);
+``--selection FILE`` is the train selection record whose ``"chosen"`` values are marked::
+
+    t2nav tables --study results/study_val --selection data/calibration/selection.json
 ``params.json`` also records the commit the tables were generated at, whether the tree was clean
 and this command. Writing into ``data/`` (shipping tables) is refused from a dirty tree or
 outside git, as ``t2nav reproduce`` refuses to ship lines (changes under ``--results`` and
@@ -26,7 +34,9 @@ from pathlib import Path
 
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import write_tables
+from t2nav.evaluation.reporting.study_tables import write_study_tables
 from t2nav.evaluation.runs.gitinfo import RunProvenance, run_provenance
+from t2nav.evaluation.runs.study import load_selection
 from t2nav.perception.components import PERCEPTIONS
 
 
@@ -75,16 +85,34 @@ def main(argv: list[str]) -> int:
         default="both",
         help="runs to tabulate (default both: those present)",
     )
+    p.add_argument(
+        "--study",
+        default=None,
+        help="study root <perception>/<explorer>/<name>.jsonl: write the specification table"
+        " and Table II on both explorers instead",
+    )
+    p.add_argument(
+        "--selection", default=None, help="with --study: the train selection record (JSON)"
+    )
     p.add_argument("--print", action="store_true", help="also print the Markdown tables")
     args = p.parse_args(argv)
-    out = Path(args.out) if args.out else Path(args.results) / "tables"
+    source = Path(args.study if args.study else args.results)
+    out = Path(args.out) if args.out else source / "tables"
+    command = ["t2nav", "tables", *argv]
     try:
-        chosen = None if args.perception == "both" else [args.perception]
-        state = shipping_state(Path(args.results), out)
-        command = ["t2nav", "tables", *argv]
-        paths = write_tables(
-            args.results, out, args.dataset, args.resamples, args.seed, chosen, command, state
-        )
+        if args.selection and not args.study:
+            raise ValueError("--selection needs --study (it marks a study's chosen readings)")
+        state = shipping_state(source, out)
+        if args.study:
+            selection = load_selection(args.selection) if args.selection else None
+            paths = write_study_tables(
+                source, out, selection, args.resamples, args.seed, command, state
+            )
+        else:
+            chosen = None if args.perception == "both" else [args.perception]
+            paths = write_tables(
+                args.results, out, args.dataset, args.resamples, args.seed, chosen, command, state
+            )
     except ValueError as exc:
         print(f"t2nav tables: {exc}", file=sys.stderr)
         return 2

@@ -24,6 +24,10 @@ TeRM to the 66.16 / 24.83 baseline gains +8.8 SR / +3.5 SPL and *adding* TSLC ga
 66.16 + 8.8 = 74.96 and 24.83 + 3.5 = 28.33 match the first row; 66.16 + 6.1 = 72.26 and
 24.83 + 0.7 = 25.53 match the second. So the printed rows are "baseline + TeRM" (the kit's
 ``term`` configuration) and "baseline + TSLC" (``tslc``); the kit maps them so.
+Read as printed instead, each label gives a module's gain as T²-Nav minus the row without it:
+75.62 − 74.99 = +0.6 SR for TeRM and 75.62 − 72.22 = +3.4 for TSLC. The explorers' Table II
+(:mod:`t2nav.evaluation.reporting.study_tables`) shows both readings, the labels' computed
+from the cited rows (:func:`label_gains`, :func:`cited_readings`, :func:`readings_note`).
 The paper's Table I (T²-Nav 72.6 / 27.8, UniGoal 60.2 / 23.7) and Table II (75.62 / 28.38,
 66.16 / 24.83) also disagree with each other; the paper does not say why (Table II uses 200
 episodes; Table I's episode count is not given).
@@ -131,6 +135,67 @@ TABLE2_PAPER: tuple[AblationRow, ...] = (
 
 #: Gains over the baseline the paper's text states (SR, SPL), used to resolve the labels.
 TEXT_GAINS = {"term": (8.8, 3.5), "tslc": (6.1, 0.7)}
+
+#: The row of :data:`TABLE2_PAPER` each module's "w/o" label is printed on.
+PRINTED_WITHOUT = {"term": "w/o TeRM", "tslc": "w/o TSLC"}
+
+
+def label_gains() -> dict[str, tuple[float, float]]:
+    """Each module's gain (SR, SPL) if the printed labels are read as written: T²-Nav minus
+    the row printed "w/o <module>" (75.62 − 74.99 for TeRM, 75.62 − 72.22 for TSLC).
+
+    Returns
+    -------
+    {"term": (ΔSR, ΔSPL), "tslc": (ΔSR, ΔSPL)} in percent points, from :data:`TABLE2_PAPER`
+
+    Introduced in notebook 06.
+    """
+    full = next(r for r in TABLE2_PAPER if r.config == "full")
+    out = {}
+    for module, short in PRINTED_WITHOUT.items():
+        without = next(r for r in TABLE2_PAPER if r.label_short == short)
+        out[module] = (full.sr - without.sr, full.spl - without.spl)
+    return out
+
+
+def cited_readings() -> dict[str, dict[str, tuple[float, float]]]:
+    """Both readings of the paper's Table II as module gains (SR, SPL, percent points):
+    ``"text"`` (:data:`TEXT_GAINS`, over the baseline) and ``"labels"`` (:func:`label_gains`,
+    T²-Nav minus each "w/o" row). Cited, never run by the kit.
+
+    Introduced in notebook 06.
+    """
+    return {"text": dict(TEXT_GAINS), "labels": label_gains()}
+
+
+def readings_note() -> str:
+    """The note under the explorers' Table II: both readings of the cited gains, the labels'
+    computed from the cited rows.
+
+    Introduced in notebook 06.
+    """
+    by = {r.config: r for r in TABLE2_PAPER}
+    g = label_gains()
+    full = by["full"]
+    parts = []
+    for module, name in (("term", "TeRM"), ("tslc", "TSLC")):
+        without = next(r for r in TABLE2_PAPER if r.label_short == PRINTED_WITHOUT[module])
+        t_sr, t_spl = TEXT_GAINS[module]
+        parts.append(
+            f"{name}: text {t_sr:+.1f} / {t_spl:+.1f} over the baseline, labels"
+            f" {full.sr:.2f} − {without.sr:.2f} = {g[module][0]:+.1f} SR and"
+            f" {full.spl:.2f} − {without.spl:.2f} = {g[module][1]:+.1f} SPL"
+        )
+    return (
+        "Cited columns are the paper's Table II (200 HM3D episodes, UniGoal's explorer),"
+        " never run here: its baseline and T²-Nav as printed, and on the + rows each module's"
+        " gain in percent points, read two ways. Text: the gains its text states for adding"
+        " each module to the baseline. Labels: its rows read as printed ('w/o TeRM', 'w/o"
+        " TSLC'), each module's gain being T²-Nav minus the row without it. "
+        + "; ".join(parts)
+        + "."
+    )
+
 
 #: Note printed under every Table II the kit writes.
 TABLE2_LABEL_NOTE = (
