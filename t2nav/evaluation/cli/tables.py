@@ -83,7 +83,7 @@ def main(argv: list[str]) -> int:
         "--perception",
         choices=(*PERCEPTIONS, "both"),
         default="both",
-        help="runs to tabulate (default both: those present)",
+        help="runs to tabulate (default both: those present; a study tabulates all)",
     )
     p.add_argument(
         "--study",
