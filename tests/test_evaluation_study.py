@@ -102,3 +102,64 @@ def test_every_candidate_builds_a_valid_configuration():
             job = build_job(spec["config"], "embedded", "ci", 0, {}, over, perception="oracle")
             assert job.agent_config.navigator.explorer == "unigoal"
     assert P.VERIFY_GRID[0] == 0.3 and P.VERIFY_GRID[-1] == 0.8 and len(P.VERIFY_GRID) == 21
+
+
+def _replay_line(checks, path, d0=4.0, reached=None):
+    return {"replay": {"checks": checks, "path": path, "d0": d0, "reached_t": reached}}
+
+
+def test_threshold_rows_replay_sr_and_spl_by_hand():
+    from t2nav.evaluation.study.thresholds import choose_threshold, threshold_rows
+
+    path = [0.5 * t for t in range(21)]  # 0.5 m per step
+    a = _replay_line([(4, 0.6, False, 3.0), (10, 0.45, False, 0.5)], path)  # goal at t=10
+    b = _replay_line([(6, 0.5, False, 0.4), (20, 0.2, True, 5.0)], path)  # goal at t=6
+    rows = threshold_rows([a, b], (0.4, 0.5, 0.55, 0.7))
+    by = {r["verify_score"]: r for r in rows}
+    # 0.4: a stops at t=4 (wrong), b at t=6 (right, path 3.0 m < d0 4.0 -> SPL 1)
+    assert (by[0.4]["sr"], by[0.4]["spl"]) == (0.5, 0.5)
+    # 0.5: a still stops at 4 (0.6 >= 0.5); b at 6 (0.5 >= 0.5)
+    assert by[0.5]["sr"] == 0.5
+    # 0.7: a passes nothing and ends without a stop; b takes its final guess at t=20 (wrong)
+    assert by[0.7]["sr"] == 0.0 and by[0.7]["stop_kinds"] == {"final_guess": 1, "none": 1}
+    # 0.55: a stops at 4 (wrong), b rejects 0.5 and fails its final guess
+    assert by[0.55]["sr"] == 0.0
+    assert (
+        choose_threshold(rows)["verify_score"] == 0.4
+    )  # SR tie at 0.5 of 0.4/0.5: SPL, then lower
+    b2 = _replay_line([(6, 0.5, False, 0.4)], [0.5 * t for t in range(21)], d0=1.0)
+    assert threshold_rows([b2], (0.5,))[0]["spl"] == 1.0 / 3.0  # 1.0 / max(1.0, 3.0)
+
+
+def test_headline_overrides_need_both_modules():
+    from t2nav.evaluation.study.stage2 import headline_overrides
+
+    rec = {"chosen": {"term": {"overrides": {"navigator.explorer": "unigoal", "term.lam": 1.0}}}}
+    with pytest.raises(ValueError, match="chosen"):
+        headline_overrides(rec)
+    rec["chosen"]["tslc"] = {
+        "overrides": {"navigator.explorer": "unigoal", "tslc.mode": "segments"}
+    }
+    h = headline_overrides(rec)
+    assert h["baseline"] == {"navigator.explorer": "unigoal"}
+    assert h["full"] == {"navigator.explorer": "unigoal", "term.lam": 1.0, "tslc.mode": "segments"}
+
+
+def test_a_stage1_record_reads_as_a_selection(tmp_path):
+    import json
+
+    from t2nav.evaluation.runs.study import load_selection
+
+    rec = {
+        "chosen": {
+            "term": {"group": "term.view_evidence", "overrides": {"term.reading": "view_evidence"}},
+            "tslc": {"overrides": {"tslc.mode": "segments", "navigator.loop_response": "redirect"}},
+        }
+    }
+    p = tmp_path / "s1.json"
+    p.write_text(json.dumps(rec))
+    assert load_selection(p) == {
+        "term.reading": "view_evidence",
+        "tslc.mode": "segments",
+        "navigator.loop_response": "redirect",
+    }

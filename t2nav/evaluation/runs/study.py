@@ -234,7 +234,9 @@ def baseline_of(files: Sequence[StudyFile], explorer: str, perception: str) -> S
 
 def load_selection(path: str | Path) -> dict[str, Any]:
     """The chosen values of a train selection record: its ``"chosen"`` mapping (or the whole
-    JSON when it has no ``"chosen"``), dotted agent field -> value.
+    JSON when it has no ``"chosen"``), dotted agent field -> value. A stage-1 record of
+    ``t2nav study stage1`` (``chosen``: module -> winner with its ``overrides``) gives the
+    union of its winners' overrides.
 
     Fields of neither module (a threshold tuned in stage 2) are kept but mark nothing
     (:meth:`StudyFile.matches`).
@@ -251,6 +253,10 @@ def load_selection(path: str | Path) -> dict[str, Any]:
         raise ValueError(f"selection record {str(path)!r}: no such file")
     doc = json.loads(Path(path).read_text(encoding="utf-8"))
     chosen = doc.get("chosen", doc) if isinstance(doc, dict) else doc
+    if isinstance(chosen, dict) and all(
+        isinstance(v, dict) and "overrides" in v for v in chosen.values()
+    ):  # a stage-1 record (t2nav study stage1): each module's winner with its overrides
+        chosen = {k: v for w in chosen.values() for k, v in w["overrides"].items()}
     if not isinstance(chosen, dict) or not chosen:
         raise ValueError(f"{path}: 'chosen' must map dotted agent fields to values")
     out = {}
