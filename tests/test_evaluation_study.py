@@ -163,3 +163,93 @@ def test_a_stage1_record_reads_as_a_selection(tmp_path):
         "tslc.mode": "segments",
         "navigator.loop_response": "redirect",
     }
+
+
+def _stage1_record(frame_mean_winner="default"):
+    groups = {}
+    parent = P.candidates("term.view_evidence")[0][1]
+    for g, spec in P.STAGE1.items():
+        cands = [
+            {"name": n, "overrides": o}
+            for n, o in P.candidates(g, parent if spec["inherits"] else None)
+        ]
+        win = [c["name"] for c in cands].index(frame_mean_winner) if g == "term.frame_mean" else 0
+        groups[g] = {"module": spec["module"], "candidates": cands, "winner": win}
+    chosen = {
+        "term": groups["term.twin_aware"]["candidates"][0],
+        "tslc": groups["tslc.redirect"]["candidates"][0],
+    }
+    return {"groups": groups, "chosen": chosen}
+
+
+def test_val_plan_holds_the_pre_registered_set():
+    from t2nav.evaluation.study.val import ordered, val_plan
+
+    s2 = {
+        "chosen": {
+            f"{p}/{c}": 0.5
+            for p in ("learned", "oracle")
+            for c in ("baseline", "term", "tslc", "full")
+        }
+    }
+    plan = val_plan(_stage1_record(), s2)
+    spec = [r for r in plan if r["root"] == "spec"]
+    names = {e: sorted(r["name"] for r in spec if r["explorer"] == e) for e in ("unigoal", "kit")}
+    # frame_mean's winner is today's default point: no separate today row for TeRM
+    assert "term.frame_mean_today" not in names["unigoal"]
+    assert "tslc.cumulative_blacklist" in names["unigoal"]
+    assert len(names["unigoal"]) == 1 + len(P.STAGE1) + 1
+    assert len(names["kit"]) == len(names["unigoal"]) + 3
+    assert all(r["overrides"]["navigator.explorer"] == r["explorer"] for r in plan)
+    head = [r for r in plan if r["root"] == "headline"]
+    assert len(head) == 16 and {r["overrides"]["navigator.verify_score"] for r in head} == {0.5}
+    full = next(r for r in head if r["name"] == "full")["overrides"]
+    assert full["term.reading"] == "twin_aware" and full["navigator.loop_response"] == "redirect"
+    assert [r["root"] for r in ordered(plan)][:4] == ["headline"] * 4
+    loose = val_plan(_stage1_record("loose"), s2)
+    assert "term.frame_mean_today" in {r["name"] for r in loose}
+    del s2["chosen"]["oracle/full"]
+    with pytest.raises(ValueError, match="oracle/full"):
+        val_plan(_stage1_record(), s2)
+
+
+def test_val_refuses_records_that_do_not_precede_head(tmp_path):
+    import hashlib
+    import json
+
+    from t2nav.evaluation.study.val import check_records
+
+    s1 = tmp_path / "s1.json"
+    s1.write_text(json.dumps({"split": "train", "commits": ["0" * 40], "tree_clean": True}))
+    sha = hashlib.sha256(s1.read_text().encode()).hexdigest()
+    s2 = tmp_path / "s2.json"
+    s2.write_text(json.dumps({"split": "train", "commits": [], "stage1_sha256": sha}))
+    with pytest.raises(ValueError, match="does not precede HEAD"):
+        check_records(s1, s2)
+    s1.write_text(json.dumps({"split": "train", "commits": [], "tree_clean": True}))
+    with pytest.raises(ValueError, match="stage1_sha256"):
+        check_records(s1, s2)
+
+
+def test_val_accepts_records_whose_runs_precede_head(tmp_path):
+    import hashlib
+    import json
+    import subprocess
+
+    from t2nav.evaluation.runs.gitinfo import repo_root
+    from t2nav.evaluation.study.val import check_records
+
+    root = repo_root()
+    if root is None:
+        pytest.skip("not a git checkout")
+    done = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD~1"], capture_output=True)
+    if done.returncode != 0:
+        pytest.skip("a shallow clone without HEAD~1")
+    parent = done.stdout.decode().strip()
+    s1 = tmp_path / "s1.json"
+    s1.write_text(json.dumps({"split": "train", "commits": [parent], "tree_clean": True}))
+    sha = hashlib.sha256(s1.read_text().encode()).hexdigest()
+    s2 = tmp_path / "s2.json"
+    s2.write_text(json.dumps({"split": "train", "commits": [parent], "stage1_sha256": sha}))
+    a, b = check_records(s1, s2)
+    assert a["commits"] == [parent] and b["stage1_sha256"] == sha

@@ -13,7 +13,11 @@
   (commits, episodes, grid, rule, every candidate's summary, the winners) to ``FILE`` after
   every run, so an interrupted study loses nothing.
 
-``val`` is refused: the study never tunes on it. Introduced in notebook 08.
+- ``t2nav study val --stage1 REC --stage2 REC --out ROOT``: the one val run of the
+  pre-registered set (:mod:`t2nav.evaluation.study.val`), from a clean tree whose history holds
+  both records' runs; ``--list`` prints it.
+
+Stages 1 and 2 refuse ``val``: the study never tunes on it. Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -53,7 +57,59 @@ def _parser() -> argparse.ArgumentParser:
     s2.add_argument("--workers", type=int, default=2)
     s2.add_argument("--perceptions", default=None, help="comma-separated (default both)")
     s2.add_argument("--no-progress", action="store_true")
+    v = sub.add_parser("val", help="the one val run of the pre-registered set")
+    v.add_argument("--stage1", required=True)
+    v.add_argument("--stage2", required=True)
+    v.add_argument("--out", required=True, help="root of the spec/ and headline/ folders")
+    v.add_argument("--workers", type=int, default=2)
+    v.add_argument("--split", default="val", help="val; ci for a smoke run of the plan")
+    v.add_argument("--limit", type=int, default=None, help="first N episodes (smoke runs only)")
+    v.add_argument("--list", action="store_true", help="print the plan and stop")
+    v.add_argument("--no-progress", action="store_true")
     return ap
+
+
+def _val(args) -> int:
+    from t2nav.evaluation.study.val import check_records, ordered, val_plan
+
+    try:
+        s1, s2 = check_records(args.stage1, args.stage2)
+        plan = ordered(val_plan(s1, s2))
+    except ValueError as err:
+        raise SystemExit(f"t2nav study val: {err}") from err
+    if args.split == "val" and args.limit is not None:
+        raise SystemExit("t2nav study val: --limit is for smoke runs; val runs every episode")
+    out = Path(args.out)
+    dataset = datasets.load_dataset("embedded", args.split, None)
+    eps = dataset.episodes[: args.limit] if args.limit else dataset.episodes
+    prov = run_provenance([out])
+    if args.split == "val" and not args.list and prov.tree_clean is not True:
+        raise SystemExit(f"t2nav study val: the tree is dirty ({', '.join(prov.dirty)}); commit")
+    for r in plan:
+        path = out / r["root"] / r["perception"] / r["explorer"] / f"{r['name']}.jsonl"
+        if args.list:
+            print(path, r["config"], r["overrides"])
+            continue
+        job = build_job(
+            r["config"], "embedded", args.split, 0, {}, r["overrides"], perception=r["perception"]
+        )
+        t0 = time.time()
+        lines = evaluate(
+            job,
+            eps,
+            path,
+            workers=args.workers,
+            distractors=datasets.distractors_for("embedded", dataset),
+            data_hashes=datasets.data_hashes_for("embedded", dataset),
+            progress=not args.no_progress,
+            provenance=prov,
+        )
+        s = summarise(lines)
+        print(
+            f"{path}: SR {100 * s['sr']:.1f} SPL {100 * s['spl']:.1f} ({time.time() - t0:.0f} s)",
+            flush=True,
+        )
+    return 0
 
 
 def _plan() -> int:
@@ -195,6 +251,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.cmd == "plan":
         return _plan()
+    if args.cmd == "val":
+        return _val(args)
     if args.cmd == "stage2":
         perceptions = None if args.perceptions is None else args.perceptions.split(",")
         try:
