@@ -35,6 +35,7 @@ from t2nav.evaluation.study import protocol as P
 from t2nav.evaluation.study.select import RULE, choose, summarise
 from t2nav.evaluation.study.stage2 import run_stage2
 from t2nav.evaluation.study.subset import spanning
+from t2nav.evaluation.study.val import check_records, ordered, val_plan
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -70,8 +71,6 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _val(args) -> int:
-    from t2nav.evaluation.study.val import check_records, ordered, val_plan
-
     try:
         s1, s2 = check_records(args.stage1, args.stage2)
         plan = ordered(val_plan(s1, s2))

@@ -17,6 +17,11 @@ Introduced in notebook 08.
 
 from __future__ import annotations
 
+import hashlib
+import json
+from pathlib import Path
+
+from t2nav.evaluation.runs.gitinfo import is_ancestor, run_provenance
 from t2nav.evaluation.study import protocol as P
 from t2nav.evaluation.study.stage2 import headline_overrides
 
@@ -142,12 +147,6 @@ def check_records(stage1_path, stage2_path, root=None) -> tuple[dict, dict]:
 
     Introduced in notebook 08.
     """
-    import hashlib
-    import json
-    from pathlib import Path
-
-    from t2nav.evaluation.runs.gitinfo import is_ancestor, run_provenance
-
     head = run_provenance(root=root).git_commit
     docs = []
     for path in (stage1_path, stage2_path):
