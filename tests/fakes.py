@@ -200,9 +200,10 @@ def scripted_agent(agent_config, world_config) -> ScriptedAgent:
     return ScriptedAgent(agent_config, world_config)
 
 
-def scripted_run_episode(world, episode, agent, seed: int = 0) -> EpisodeRecord:
+def scripted_run_episode(world, episode, agent, seed: int = 0, callback=None) -> EpisodeRecord:
     """The plain observe-act loop (stands in for t2nav.agent.episode.run_episode), with the
-    same division of each world frame into the agent's observation and the truth channel."""
+    same division of each world frame into the agent's observation and the truth channel,
+    and its ``callback`` after each act."""
     channel = open_truth_channel(agent)
     frame = world.reset(episode)
     agent.reset(observe(frame, channel), seed=seed)
@@ -210,6 +211,8 @@ def scripted_run_episode(world, episode, agent, seed: int = 0) -> EpisodeRecord:
     actions = []
     while not world.episode_over:
         a = agent.act(observe(frame, channel))
+        if callback is not None:
+            callback(len(actions), frame, a)
         frame = world.step(a)
         actions.append(int(a))
         positions.append(world.agent_position())

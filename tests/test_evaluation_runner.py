@@ -225,8 +225,8 @@ def test_dask_default_local_cluster_uses_processes(tmp_path):
     assert _det(got) == _det(ref)
 
 
-def _dict_episode(world, episode, agent, seed=0):
-    out = scripted_run_episode(world, episode, agent, seed)
+def _dict_episode(world, episode, agent, seed=0, callback=None):
+    out = scripted_run_episode(world, episode, agent, seed, callback)
     return {"actions": out.actions, "positions": out.positions, "log": out.agent}
 
 

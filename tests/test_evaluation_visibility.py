@@ -113,7 +113,7 @@ def test_ci_lines_carry_the_failure_fields(tmp_path):
     lines = evaluate(job, eps, tmp_path / "baseline.jsonl", progress=False)
     assert len(lines) == 2
     for ln in lines:
-        assert list(ln) == list(FIELDS) and ln["schema"] == SCHEMA_VERSION == 4
+        assert list(ln) == list(FIELDS) and ln["schema"] == SCHEMA_VERSION == 5
         assert ln["failure"] in FAILURE_CLASSES
         assert 0 <= ln["goal_frames_seen"] <= ln["steps"] + 1
         assert isinstance(ln["goal_reached"], bool)

@@ -67,7 +67,8 @@ def calibration_line(job, world, episode, distractors=0, data_hash="", provenanc
 
     Introduced in notebook 06.
     """
-    agent, record, wall = play(job, world, episode)
+    cov: list = []
+    agent, record, wall = play(job, world, episode, coverage=cov)
     pos = record.positions
     checks = [
         (t, s, fg, float(world.geodesic_distance_to_goal(pos[t])))
@@ -76,7 +77,9 @@ def calibration_line(job, world, episode, distractors=0, data_hash="", provenanc
     step = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(pos, axis=0), axis=1))]
     poses = np.array([s.pose for s in record.agent.steps], dtype=float).reshape(-1, 3)
     table = signature_table(poses, job.agent_config.tslc)
-    line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
+    line = result_line(
+        job, world, episode, record, wall, distractors, data_hash, provenance, cov[0]
+    )
     d0 = float(world.geodesic_distance_to_goal(pos[0]))
     revisits = true_revisits(pos[:, [0, 2]])  # the one definition (its defaults)
     near = [float(world.geodesic_distance_to_goal(p)) < SUCCESS_DISTANCES_M[0] for p in pos]

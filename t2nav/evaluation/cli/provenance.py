@@ -4,7 +4,7 @@ Examples::
 
     t2nav provenance check --results data/results/embedded_val --per-config 8 --workers 2
     t2nav provenance check --results results/embedded_ci --no-rerun   # commits and tables only
-    t2nav provenance list --root data/results    # run folders of the current result schema
+    t2nav provenance list --root data/results    # run folders of a readable result schema
 
 ``check`` runs the three checks (:func:`check_run`): recorded commits in the history with a
 clean tree and a stratified sample rerun line for line (:mod:`t2nav.evaluation.runs.provenance`),
@@ -17,9 +17,10 @@ existed, e.g. at a re-ship).
 ``rehash`` re-hashes the lines of an older schema under the current hash rule after checking
 their old hash against the resolved YAML (:mod:`t2nav.evaluation.runs.rehash`), and rewrites
 the YAML with the values that ran.
-``list`` prints the run folders under ``--root`` whose lines are of the current schema, one a
-line, and on stderr why the others are left out (CI's ``.ci/provenance.sh`` uses it). Only a
-folder without result files, or one wholly of another schema, is left out; a run it cannot
+``list`` prints the run folders under ``--root`` whose lines are of a readable schema (4 or 5,
+:data:`~t2nav.evaluation.runs.lines.READABLE_SCHEMAS`), one a line, and on stderr why the
+others are left out (CI's ``.ci/provenance.sh`` uses it). Only a folder without result files,
+or one wholly of an unreadable schema, is left out; a run it cannot
 read (a malformed line, a torn last line, a missing field, mixed configurations) makes it exit
 1 naming the file, line and field.
 
@@ -36,7 +37,7 @@ from pathlib import Path
 from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.reporting.paper_tables import check_tables
 from t2nav.evaluation.runs.folders import load_perceptions
-from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION, config_hash
+from t2nav.evaluation.runs.lines import READABLE_SCHEMAS, config_hash, fields_of, schemas_text
 from t2nav.evaluation.runs.provenance import (
     Rerunner,
     check_commits,
@@ -51,7 +52,7 @@ def file_problems(path: Path) -> tuple[set, list[str]]:
     """``(schemas its lines declare, problems)`` of one result file, every line checked.
 
     A problem names the file, the line and the field: a line that is not JSON or not an
-    object, a field missing or unknown to this schema (lines of the current schema only), or
+    object, a field missing or unknown to its schema (lines of a readable schema only), or
     a torn (unterminated) last line, which :func:`read_results` would drop silently.
 
     Introduced in notebook 06.
@@ -73,14 +74,16 @@ def file_problems(path: Path) -> tuple[set, list[str]]:
         if not isinstance(line, dict):
             problems.append(f"{path}: line {i} is a {type(line).__name__}, not an object")
             continue
-        schemas.add(line.get("schema"))
-        if line.get("schema") != SCHEMA_VERSION:
+        schema = line.get("schema")
+        schemas.add(schema)
+        if schema not in READABLE_SCHEMAS:
             continue
-        for field in FIELDS:
+        fields = fields_of(schema)
+        for field in fields:
             if field not in line:
                 problems.append(f"{path}: line {i}: field {field!r} is missing")
-        for field in sorted(set(line) - set(FIELDS)):
-            problems.append(f"{path}: line {i}: field {field!r} is not of schema {SCHEMA_VERSION}")
+        for field in sorted(set(line) - set(fields)):
+            problems.append(f"{path}: line {i}: field {field!r} is not of schema {schema}")
     return schemas, problems
 
 
@@ -96,12 +99,12 @@ class UnreadableRuns(ValueError):
 
 
 def current_runs(root: str | Path) -> tuple[list[Path], list[str]]:
-    """``(run folders of the current schema, reasons the other folders are left out)``.
+    """``(run folders of a readable schema, reasons the other folders are left out)``.
 
     A run folder is a child of ``root`` holding ``<perception>/<config>.jsonl`` or
     ``<config>.jsonl`` files. A folder is left out only when it has no result file or when
-    every line of every file is a well-formed line of one other schema (results awaiting a
-    re-ship); anything else that does not read is an error, never a skip.
+    every line of every file is a well-formed line of one unreadable schema (results awaiting
+    a re-ship); anything else that does not read is an error, never a skip.
 
     Raises
     ------
@@ -123,10 +126,10 @@ def current_runs(root: str | Path) -> tuple[list[Path], list[str]]:
             s, p = file_problems(path)
             schemas |= s
             problems += p
-        if not problems and len(schemas) == 1 and SCHEMA_VERSION not in schemas:
+        if not problems and len(schemas) == 1 and not schemas & set(READABLE_SCHEMAS):
             why.append(
                 f"{files[0]}: line 1: field 'schema' is {next(iter(schemas))!r}; this"
-                f" kit reads result lines of schema {SCHEMA_VERSION} (rerun to regenerate)"
+                f" kit reads result lines of {schemas_text()} (rerun to regenerate)"
             )
             continue
         if len(schemas) > 1:
@@ -227,7 +230,7 @@ def main(argv: list[str]) -> int:
     cf.add_argument("--results", required=True, help="run folder (<perception>/<config>.jsonl)")
     rh = sub.add_parser("rehash", help="re-hash older lines under the current hash rule")
     rh.add_argument("--results", required=True, help="run folder (<perception>/<config>.jsonl)")
-    ls = sub.add_parser("list", help="run folders of the current result schema")
+    ls = sub.add_parser("list", help="run folders of a readable result schema")
     ls.add_argument("--root", default=str(DATA_DIR / "results"))
     args = p.parse_args(argv)
     if args.command == "list":

@@ -18,6 +18,11 @@
   world wrapped in :class:`~t2nav.evaluation.runs.visibility.GoalVisibility` (what
   :meth:`EvalJob.make_world` builds) and the scene's objects; ``success_0p2m`` /
   ``spl_0p2m`` with the other metrics.
+- **Schema 5 fields** (issue 27): redundant exploration and the area the agent's own map
+  knows (:mod:`t2nav.evaluation.metrics.redundancy`), the map read by a
+  :class:`~t2nav.evaluation.metrics.redundancy.CoverageProbe` that :func:`play` passes to the
+  episode function as its ``callback`` (it reads the map after every 10th ``act``; the actions
+  are those of a run without it).
 - **Oracle axes**: ``recognition`` and ``loops`` are the job's, resolved (never left to a
   default); the loop truth includes its strict, exploring-mode figures
   (:func:`t2nav.evaluation.metrics.loops.record_loop_truth`).
@@ -38,6 +43,7 @@ from t2nav.evaluation.metrics.episode import metric_key, record_metrics
 from t2nav.evaluation.metrics.failures import FailureConfig, failure_class
 from t2nav.evaluation.metrics.goal_truth import episode_facts
 from t2nav.evaluation.metrics.loops import record_loop_truth
+from t2nav.evaluation.metrics.redundancy import Coverage, CoverageProbe, redundancy_fields
 from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.lines import inference_backends, make_line, package_versions
 from t2nav.evaluation.runs.logs import write_log
@@ -111,8 +117,14 @@ def failure_fields(world, episode, record: EpisodeRecord, kind: str, metrics) ->
     }
 
 
-def play(job, world, episode):
+def play(job, world, episode, coverage: list | None = None):
     """Run ``episode`` with a fresh agent of ``job`` in ``world``.
+
+    With ``coverage`` (a list), the episode function gets a
+    :class:`~t2nav.evaluation.metrics.redundancy.CoverageProbe` of the agent as its
+    ``callback`` (it reads the agent's map, never writes it), and the episode's
+    :class:`~t2nav.evaluation.metrics.redundancy.Coverage` (None for an agent without a map)
+    is appended to the list, for :func:`result_line`.
 
     Returns
     -------
@@ -129,8 +141,10 @@ def play(job, world, episode):
     Introduced in notebook 06.
     """
     agent = job.agent_factory(job.agent_config, job.world_config)
+    probe = CoverageProbe(agent) if coverage is not None else None
+    kw = {} if probe is None else {"callback": probe}
     t0 = time.perf_counter()
-    record = job.episode_fn(world, episode, agent, seed=job.seed)
+    record = job.episode_fn(world, episode, agent, seed=job.seed, **kw)
     wall = time.perf_counter() - t0
     if not isinstance(record, EpisodeRecord):
         raise TypeError(
@@ -142,6 +156,8 @@ def play(job, world, episode):
             f"the job runs perception {job.perception!r} but the agent's log says "
             f"{record.agent.perception!r}: its agent factory ignores the perception axis"
         )
+    if probe is not None:
+        coverage.append(probe.finish(len(record.actions)))
     return agent, record, wall
 
 
@@ -154,6 +170,7 @@ def result_line(
     distractors: int = 0,
     data_hash: str = "",
     provenance: dict[str, Any] | None = None,
+    coverage: Coverage | None = None,
 ) -> dict[str, Any]:
     """The result line of ``episode``'s ``record`` (metrics from ``world``).
 
@@ -167,6 +184,8 @@ def result_line(
     data_hash : str, hash of the episode's data
         (:func:`~t2nav.evaluation.runs.datasets.data_hashes`)
     provenance : dict with ``git_commit`` and ``tree_clean`` (None: both None)
+    coverage : the agent map's :class:`~t2nav.evaluation.metrics.redundancy.Coverage`
+        (:func:`play`'s); None leaves the area fields None
 
     Introduced in notebook 06.
     """
@@ -197,6 +216,7 @@ def result_line(
         loop_events_detected_exploring=loops.events_detected_exploring,
         loop_detections_true_strict=loops.detections_true_strict,
         loop_true_events_by_mode=loops.events_by_mode,
+        **redundancy_fields(record, coverage),
         distractors=int(distractors),
         lookalike=bool(info.get("lookalike", False)),
         data_hash=str(data_hash),
@@ -218,14 +238,17 @@ def run_one(
 ) -> dict[str, Any]:
     """Run ``episode`` with a fresh agent in ``world``; return its result line.
 
-    :func:`play`, then :func:`result_line`; with ``job.log_dir`` the slimmed record is written
+    :func:`play` (the agent's map coverage measured), then :func:`result_line`; with ``job.log_dir`` the slimmed record is written
     too (:func:`t2nav.evaluation.runs.logs.write_log`). The job is an
     :class:`~t2nav.evaluation.runs.job.EvalJob`, the world built by its ``make_world``.
 
     Introduced in notebook 06.
     """
-    _, record, wall = play(job, world, episode)
-    line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
+    cov: list = []
+    _, record, wall = play(job, world, episode, coverage=cov)
+    line = result_line(
+        job, world, episode, record, wall, distractors, data_hash, provenance, cov[0]
+    )
     if job.log_dir:
         write_log(job.log_dir, episode_key(episode), record)
     return line

@@ -75,8 +75,9 @@ class EvalJob:
         module-level (:mod:`t2nav.evaluation.runs.worlds`)
     world_kwargs : dict, never ``render_ids`` (derived from the perception)
     agent_factory : callable ``(agent_config, world_config) -> Agent``, module-level
-    episode_fn : callable ``(world, episode, agent, seed) -> EpisodeRecord``, module-level
-        (default :func:`t2nav.agent.episode.run_episode`)
+    episode_fn : callable ``(world, episode, agent, seed, callback=None) -> EpisodeRecord``,
+        module-level (default :func:`t2nav.agent.episode.run_episode`); it calls ``callback``
+        after each act, as ``run_episode`` does (the evaluation reads the agent's map there)
     log_dir : str or None; when set, each episode's record is written to
         ``<log_dir>/<scene>__<episode_id>.json.gz`` (:func:`t2nav.evaluation.runs.logs.log_path`)
     line_fn : callable ``(job, world, episode, distractors, data_hash, provenance) -> line``,

@@ -37,6 +37,12 @@ here, each for a reason:
   (:mod:`t2nav.agent.hashing`; rule 2 hashes the resolved configuration, per-perception
   verify threshold included). Benchmark v3's shipped lines were re-hashed to it from their
   rule-1 hashes, which were checked first (``t2nav provenance rehash``).
+- **Schema 5** adds the redundancy fields (issue 27; :mod:`t2nav.evaluation.metrics.redundancy`):
+  ``redundant_share_30``, ``revisit_steps_exploring``, ``area_seen_m2_at``,
+  ``new_area_per_m`` and ``coverage_curve_m2``. Lines of schema 4 (benchmark v3's shipped
+  lines) are still read (:data:`READABLE_SCHEMAS`); they lack those fields
+  (:func:`fields_of`), and provenance reruns compare a field only where the shipped line's
+  schema has it.
 - **Names.** The metric fields are named as :mod:`t2nav.evaluation.metrics.episode` names them
   (``success_1m``, ``spl_0p1m``, ``d0_m``, ...).
 
@@ -54,11 +60,18 @@ from pathlib import Path
 from typing import Any
 
 from t2nav.agent.hashing import HASH_RULE
+from t2nav.evaluation.metrics.redundancy import REDUNDANCY_FIELDS
 from t2nav.perception.backends import backend_of
 from t2nav.perception.components import NETWORK_DETECTORS, NETWORK_ENCODERS
 
 #: Version of the line schema; bump when fields change meaning.
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 5
+
+#: Schemas whose lines the kit reads (tables, provenance); new lines are of SCHEMA_VERSION.
+READABLE_SCHEMAS = (4, 5)
+
+#: Fields each schema added over the one before it (those of the readable schemas).
+ADDED_IN_SCHEMA = {5: REDUNDANCY_FIELDS}
 
 #: Fields of a result line, in the order they are written.
 FIELDS = (
@@ -97,6 +110,7 @@ FIELDS = (
     "loop_events_detected_exploring",
     "loop_detections_true_strict",
     "loop_true_events_by_mode",
+    *ADDED_IN_SCHEMA[5],
     "distractors",
     "lookalike",
     "data_hash",
@@ -127,6 +141,32 @@ VERSIONED_PACKAGES = (
     "miniworld",
     "habitat-sim",
 )
+
+
+def fields_of(schema: int) -> tuple[str, ...]:
+    """The fields of a line of ``schema`` (one of :data:`READABLE_SCHEMAS`), in line order.
+
+    Raises
+    ------
+    ValueError
+        If ``schema`` is not readable.
+
+    Introduced in notebook 06.
+    """
+    if schema not in READABLE_SCHEMAS:
+        raise ValueError(f"field 'schema' is {schema!r}; readable schemas: {READABLE_SCHEMAS}")
+    later = {f for s, added in ADDED_IN_SCHEMA.items() if s > schema for f in added}
+    return tuple(f for f in FIELDS if f not in later)
+
+
+def added_since(schema: Any) -> tuple[str, ...]:
+    """Fields a schema later than ``schema`` added (empty for the current or an unknown one).
+
+    Introduced in notebook 06.
+    """
+    if schema not in READABLE_SCHEMAS:
+        return ()
+    return tuple(f for s, added in sorted(ADDED_IN_SCHEMA.items()) if s > schema for f in added)
 
 
 def _canonical(obj: Any, rule: int = HASH_RULE) -> Any:
@@ -276,15 +316,23 @@ def deterministic_view(line: dict[str, Any], provenance: bool = True) -> dict[st
     return {k: v for k, v in line.items() if k not in drop}
 
 
-def check_schema(line: dict[str, Any], source: str) -> None:
-    """Raise ValueError naming ``source``, the field and its value unless ``line`` is of
-    :data:`SCHEMA_VERSION`.
+def schemas_text(schemas: tuple[int, ...] = READABLE_SCHEMAS) -> str:
+    """``"schema 5"`` or ``"schemas 4, 5"``. Introduced in notebook 06."""
+    return f"schema{'s' if len(schemas) > 1 else ''} {', '.join(map(str, schemas))}"
+
+
+def check_schema(
+    line: dict[str, Any], source: str, schemas: tuple[int, ...] = READABLE_SCHEMAS
+) -> None:
+    """Raise ValueError naming ``source``, the field and its value unless ``line`` is of one of
+    ``schemas`` (default :data:`READABLE_SCHEMAS`).
 
     Introduced in notebook 06.
     """
     schema = line.get("schema") if isinstance(line, dict) else None
-    if schema != SCHEMA_VERSION:
+    if schema not in schemas:
         raise ValueError(
-            f"{source}: field 'schema' is {schema!r}; this kit reads result lines of schema "
-            f"{SCHEMA_VERSION} (rerun `t2nav evaluate` / `t2nav reproduce` to regenerate them)"
+            f"{source}: field 'schema' is {schema!r}; this kit reads result lines of "
+            f"{schemas_text(schemas)} (rerun `t2nav evaluate` / `t2nav reproduce` to "
+            "regenerate them)"
         )

@@ -11,7 +11,10 @@ b. **Reruns** (:func:`stratified_sample`, :func:`check_reruns`): per perception 
    ``term`` against ``baseline`` or ``full`` against ``tslc`` differ in success; TSLC changed
    it; each stop kind; look-alike; success and failure), rerun to exactly the same lines
    apart from timing, machine description and provenance fields
-   (:func:`t2nav.evaluation.runs.lines.deterministic_view` with ``provenance=False``).
+   (:func:`t2nav.evaluation.runs.lines.deterministic_view` with ``provenance=False``). A
+   shipped line of an older readable schema (4) is compared on its own fields: the fields a
+   later schema added (:func:`~t2nav.evaluation.runs.lines.added_since`) and ``schema``
+   itself are left out where the shipped line lacks them, every other field must match.
 c. **Tables** (:func:`t2nav.evaluation.reporting.paper_tables.check_tables`): ``tables/``
    regenerates byte for byte from the lines with the arguments in its ``params.json``.
 
@@ -34,7 +37,7 @@ from t2nav.evaluation.runs import datasets
 from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.gitinfo import RunProvenance, commit_known, is_ancestor
 from t2nav.evaluation.runs.job import build_job
-from t2nav.evaluation.runs.lines import deterministic_view, line_key
+from t2nav.evaluation.runs.lines import added_since, deterministic_view, line_key
 from t2nav.evaluation.runs.resolved import agent_of, config_path, hash_of, read_resolved
 from t2nav.evaluation.runs.runner import evaluate
 from t2nav.perception.backends import BACKENDS
@@ -134,6 +137,10 @@ def stratified_sample(p_runs: dict[str, list], per_config: int = 8, seed: int = 
 def compare_lines(shipped: list, rerun: list, where: str) -> list[str]:
     """Problems where ``rerun`` differs from ``shipped`` (deterministic fields, by key).
 
+    A shipped line of an older schema than its rerun is compared without ``schema`` and
+    without the fields added since its schema that it lacks (a schema-4 line has no
+    redundancy fields); a field the shipped line has is always compared.
+
     Introduced in notebook 06.
     """
     got = {line_key(ln): ln for ln in rerun}
@@ -145,6 +152,10 @@ def compare_lines(shipped: list, rerun: list, where: str) -> list[str]:
             continue
         a = deterministic_view(ln, provenance=False)
         b = deterministic_view(got[key], provenance=False)
+        if a.get("schema") != b.get("schema") and added_since(a.get("schema")):
+            skip = {"schema"} | (set(added_since(a["schema"])) - set(a))
+            a = {f: v for f, v in a.items() if f not in skip}
+            b = {f: v for f, v in b.items() if f not in skip}
         diff = sorted(f for f in set(a) | set(b) if a.get(f) != b.get(f))
         for f in diff[:5]:
             problems.append(

@@ -9,8 +9,9 @@ resolved YAML records the configuration (:mod:`t2nav.evaluation.runs.resolved`).
    fields added since take their earlier behaviour);
 2. checks that it hashes, under the lines' rule, to every line's ``config_hash``, and refuses
    the file otherwise (the YAML does not describe those lines);
-3. rewrites the lines at the current schema with the rule-2 hash and ``config_hash_rule``,
-   every other field unchanged, and the YAML with the resolved values that ran (the verify
+3. rewrites the lines at schema 4 (:data:`REHASHED_SCHEMA`, the schema that added
+   ``config_hash_rule``; the fields of later schemas were never measured on those runs) with
+   the rule-2 hash and ``config_hash_rule``, every other field unchanged, and the YAML with the resolved values that ran (the verify
    threshold instead of None) and ``rehashed_from`` (the old rule and hash).
 
 Both files are replaced atomically; a file already at the current rule is left alone, so a
@@ -28,11 +29,14 @@ from typing import Any
 
 from t2nav.agent.hashing import HASH_RULE
 from t2nav.core.overrides import dump_yaml, from_dict, to_dict
-from t2nav.evaluation.runs.lines import FIELDS, SCHEMA_VERSION, config_hash, dumps_line
+from t2nav.evaluation.runs.lines import config_hash, dumps_line, fields_of
 from t2nav.evaluation.runs.resolved import agent_of, config_path, read_resolved
 from t2nav.worlds.config import WorldConfig
 
-__all__ = ["read_json_lines", "rehash_file", "rehash_run"]
+__all__ = ["REHASHED_SCHEMA", "read_json_lines", "rehash_file", "rehash_run"]
+
+#: The schema of a re-hashed line: 4, the first with ``config_hash_rule``.
+REHASHED_SCHEMA = 4
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -63,13 +67,14 @@ def read_json_lines(path: str | os.PathLike) -> list[dict[str, Any]]:
 
 
 def _upgraded(line: dict[str, Any], new_hash: str, source: str) -> dict[str, Any]:
-    """``line`` at the current schema, with ``config_hash`` of :data:`HASH_RULE`."""
-    fields = dict(line, schema=SCHEMA_VERSION, config_hash=new_hash, config_hash_rule=HASH_RULE)
-    missing = [f for f in FIELDS if f not in fields]
-    extra = [f for f in fields if f not in FIELDS]
+    """``line`` at :data:`REHASHED_SCHEMA`, with ``config_hash`` of :data:`HASH_RULE`."""
+    fields = dict(line, schema=REHASHED_SCHEMA, config_hash=new_hash, config_hash_rule=HASH_RULE)
+    names = fields_of(REHASHED_SCHEMA)
+    missing = [f for f in names if f not in fields]
+    extra = [f for f in fields if f not in names]
     if missing or extra:
         raise ValueError(f"{source}: fields missing {missing}, unknown {extra}")
-    return {f: fields[f] for f in FIELDS}
+    return {f: fields[f] for f in names}
 
 
 def rehash_file(path: str | os.PathLike) -> tuple[bool, list[str]]:

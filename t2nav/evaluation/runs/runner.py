@@ -188,6 +188,12 @@ def evaluate(
         raise ValueError("episodes: (scene, episode id) pairs are not unique")
     out_path = Path(out_path)
     done = read_results(out_path)
+    older = sorted({ln["schema"] for ln in done} - {R.SCHEMA_VERSION})
+    if older:
+        raise ValueError(
+            f"{out_path}: holds lines of result schema {older}, not {R.SCHEMA_VERSION}; a"
+            " resumed file keeps one schema: use another --out or delete the file"
+        )
     bad = sorted({ln["config_hash"] for ln in done} - {job.config_hash})
     if bad:
         raise ValueError(
