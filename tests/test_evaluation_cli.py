@@ -23,6 +23,8 @@ def _line(cfg, i, s):
         recognition="detector", loops="off", loop_true_events_exploring=0,
         loop_events_detected_exploring=0, loop_detections_true_strict=0,
         loop_true_events_by_mode={},
+        redundant_share_30=None, revisit_steps_exploring=None, area_seen_m2_at=None,
+        new_area_per_m=None, coverage_curve_m2=None,
     )  # fmt: skip
 
 

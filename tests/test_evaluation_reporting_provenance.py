@@ -40,6 +40,8 @@ def _lines(cfg, succ, perception="oracle", houses=None, commit=A, **extra):
         loop_detections_true_strict=0, loop_true_events_by_mode={}, distractors=1,
         lookalike=False, data_hash="", git_commit=commit, tree_clean=True, wall_time_s=1.0,
         versions={},
+        redundant_share_30=None, revisit_steps_exploring=None, area_seen_m2_at=None,
+        new_area_per_m=None, coverage_curve_m2=None,
     )  # fmt: skip
     return [
         R.make_line(

@@ -95,6 +95,11 @@ def _lines(cfg, succ, spl, perception="oracle", **extra):
             loop_events_detected_exploring=0,
             loop_detections_true_strict=0,
             loop_true_events_by_mode={},
+            redundant_share_30=None,
+            revisit_steps_exploring=None,
+            area_seen_m2_at=None,
+            new_area_per_m=None,
+            coverage_curve_m2=None,
             recognition="detector",
             loops="off",
             distractors=1,
@@ -246,7 +251,7 @@ def test_write_and_load(tmp_path):
     paths = write_tables(tmp_path, tmp_path / "out", n_resamples=100)
     assert sorted(p.name for p in paths) == sorted(
         [f"{t}.{e}" for t in ("module_effects", "power", "stops_loops", "table1", "table2",
-                              "failures", "failure_transitions", "targets")
+                              "failures", "failure_transitions", "targets", "redundancy")
          for e in ("md", "tex", "json")] + ["params.json"]
     )  # fmt: skip
     doc = json.loads((tmp_path / "out" / "table2.json").read_text())

@@ -7,8 +7,9 @@ Example::
 reads ``<results>/<perception>/<config>.jsonl`` (or a flat ``<results>/<config>.jsonl``) for
 baseline, term, tslc, full and full-noguess (those present) and writes ``table1``, ``table2``,
 ``stops_loops``, ``failures``, ``module_effects``, ``failure_transitions``, ``power``,
-``table2_appendix`` (with a full-noguess run) and ``targets`` as ``.md``, ``.tex`` and
-``.json``, and ``params.json``.
+``table2_appendix`` (with a full-noguess run), ``targets`` and ``redundancy`` (lines of result
+schema 5, which carry the redundancy fields) as ``.md``, ``.tex`` and ``.json``, and
+``params.json``.
 ``--perception oracle|learned|both`` (default both: those present) picks the runs.
 ``params.json`` also records the commit the tables were generated at, whether the tree was clean
 and this command. Writing into ``data/`` (shipping tables) is refused from a dirty tree or

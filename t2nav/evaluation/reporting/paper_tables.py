@@ -17,7 +17,8 @@
   module fixes, :mod:`t2nav.evaluation.reporting.failures`; what the split can resolve
   (smallest detectable Δ at 80% power) is :mod:`t2nav.evaluation.reporting.power`; Table
   II's appendix (final guesses off) is :mod:`t2nav.evaluation.reporting.appendix`; the stops'
-  targets are :mod:`t2nav.evaluation.reporting.targets`.
+  targets are :mod:`t2nav.evaluation.reporting.targets`; redundant exploration and the
+  agent map's known area per configuration are :mod:`t2nav.evaluation.reporting.redundancy`.
 
 Result files: ``<run dir>/<perception>/<config>.jsonl`` (:mod:`t2nav.evaluation.runs.folders`).
 Every number in a kit row is computed from those lines; a configuration without a file is
@@ -57,6 +58,7 @@ from t2nav.evaluation.reporting.headroom import (
 from t2nav.evaluation.reporting.module_effects import module_effects
 from t2nav.evaluation.reporting.power import power_table
 from t2nav.evaluation.reporting.provenance_caption import bootstrap_intervals, provenance_of
+from t2nav.evaluation.reporting.redundancy import has_redundancy, redundancy_table
 from t2nav.evaluation.reporting.stats import clustered_difference, summarize
 from t2nav.evaluation.reporting.stops_loops import stops_and_loops
 from t2nav.evaluation.reporting.table_format import Table
@@ -239,7 +241,8 @@ def write_tables(
 ) -> list[Path]:
     """Write Table I, Table II, ``stops_loops``, ``failures``, ``module_effects``,
     ``failure_transitions``, ``power``, ``table2_appendix`` (when a ``full-noguess`` run is
-    present), ``targets`` and, when the learned runs include component oracles
+    present), ``targets``, ``redundancy`` (when lines carry the redundancy fields, result
+    schema 5) and, when the learned runs include component oracles
     (``t2nav reproduce --headroom``), ``headroom`` (:mod:`t2nav.evaluation.reporting.headroom`)
     to ``out_dir``.
 
@@ -283,6 +286,8 @@ def write_tables(
     if any("full-noguess" in r for r in runs.values()):
         tables.append(("table2_appendix", table_two_appendix(runs, n_resamples, seed)))
     tables.append(("targets", targets(runs)))
+    if has_redundancy(runs):
+        tables.append(("redundancy", redundancy_table(runs, n_resamples, seed)))
     headroom = load_headroom(results_dir)
     wanted = perceptions is None or HEADROOM_PERCEPTION in perceptions
     if wanted and has_oracle_runs(headroom):
