@@ -238,8 +238,9 @@ def run_one(
 ) -> dict[str, Any]:
     """Run ``episode`` with a fresh agent in ``world``; return its result line.
 
-    :func:`play` (the agent's map coverage measured), then :func:`result_line`; with ``job.log_dir`` the slimmed record is written
-    too (:func:`t2nav.evaluation.runs.logs.write_log`). The job is an
+    :func:`play` (the agent's map coverage measured), then :func:`result_line`; with
+    ``job.log_dir`` the slimmed record is written too
+    (:func:`t2nav.evaluation.runs.logs.write_log`). The job is an
     :class:`~t2nav.evaluation.runs.job.EvalJob`, the world built by its ``make_world``.
 
     Introduced in notebook 06.

@@ -11,8 +11,9 @@ resolved YAML records the configuration (:mod:`t2nav.evaluation.runs.resolved`).
    the file otherwise (the YAML does not describe those lines);
 3. rewrites the lines at schema 4 (:data:`REHASHED_SCHEMA`, the schema that added
    ``config_hash_rule``; the fields of later schemas were never measured on those runs) with
-   the rule-2 hash and ``config_hash_rule``, every other field unchanged, and the YAML with the resolved values that ran (the verify
-   threshold instead of None) and ``rehashed_from`` (the old rule and hash).
+   the rule-2 hash and ``config_hash_rule``, every other field unchanged, and the YAML with
+   the resolved values that ran (the verify threshold instead of None) and ``rehashed_from``
+   (the old rule and hash).
 
 Both files are replaced atomically; a file already at the current rule is left alone, so a
 second run changes nothing. ``t2nav provenance rehash --results DIR`` runs it.
