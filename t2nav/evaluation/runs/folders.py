@@ -3,7 +3,7 @@
 A run folder (``t2nav reproduce``'s ``results/<label>_<split>/``) holds
 ``<perception>/<config>.jsonl``; a single run may also be a flat folder of
 ``<config>.jsonl``. Every reader checks that a file holds one configuration hash, one
-perception and lines of the current result schema.
+perception and lines of a readable result schema (4 or 5).
 
 Introduced in notebook 06.
 """
@@ -39,7 +39,7 @@ def load_runs(results_dir: str | Path, configs: Sequence[str] = RUN_CONFIGS) -> 
     ------
     ValueError
         If a file mixes configuration hashes or perceptions, names another configuration,
-        or holds lines of another result schema.
+        or holds lines of an unreadable result schema.
 
     Introduced in notebook 06.
     """
