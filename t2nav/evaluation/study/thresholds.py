@@ -32,7 +32,8 @@ def threshold_line(job, world, episode, distractors=0, data_hash="", provenance=
 
     Introduced in notebook 08.
     """
-    agent, record, wall = play(job, world, episode)
+    cov: list = []
+    agent, record, wall = play(job, world, episode, coverage=cov)
     pos = record.positions
     checks = [
         [int(t), float(s), bool(fg), float(world.geodesic_distance_to_goal(pos[t]))]
@@ -40,7 +41,9 @@ def threshold_line(job, world, episode, distractors=0, data_hash="", provenance=
     ]
     path = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(pos, axis=0), axis=1))]
     near = [float(world.geodesic_distance_to_goal(p)) < SUCCESS_DISTANCES_M[0] for p in pos]
-    line = result_line(job, world, episode, record, wall, distractors, data_hash, provenance)
+    line = result_line(
+        job, world, episode, record, wall, distractors, data_hash, provenance, cov[0]
+    )
     line["replay"] = {
         "checks": checks,
         "path": [float(v) for v in path],
