@@ -7,7 +7,7 @@ Subpackages mirror the course:
 - :mod:`t2nav.worlds` — the environment interface, embedded MiniWorld houses and the
   habitat-sim adapter.
 - :mod:`t2nav.agent` — the instance-image-navigation agent (notebook 05).
-- :mod:`t2nav.evaluation` — metrics, resumable runs and the paper's tables (notebook 06).
+- :mod:`t2nav.evaluation` — metrics, resumable runs and the paper's tables (notebooks 06-08).
 
 Heavy dependencies (torch, MiniWorld, habitat-sim) are imported lazily by the modules
 that need them, so ``import t2nav`` works with the core dependencies alone.

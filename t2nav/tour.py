@@ -34,7 +34,13 @@ CURRICULUM: tuple[tuple[str, str, str], ...] = (
         "t2nav.perception",
     ),
     ("05_agent", "the full instance-image-navigation agent in a house", "t2nav.agent"),
-    ("06_results", "Table I and II with confidence intervals", "t2nav.evaluation"),
+    ("06_tables", "Table I and II from result lines, intervals, provenance", "t2nav.evaluation"),
+    (
+        "07_failures_headroom",
+        "why episodes fail, component-oracle headroom, house-clustered intervals",
+        "t2nav.evaluation",
+    ),
+    ("08_readings", "what Table II measures: the readings, TSLC detections", "t2nav.evaluation"),
 )
 
 

@@ -26,7 +26,7 @@ evaluation fills before each step.
   - ``"per_run"`` (benchmark v3's lines, :data:`t2nav.agent.canonical.BEFORE`): once per run
     of consecutive revisit steps, at its first step in exploring mode.
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -56,7 +56,7 @@ def best_iou(masks: Sequence[np.ndarray], target: np.ndarray | None) -> tuple[in
     -------
     (index or None, IoU in [0, 1]); None when there is no mask or ``target`` is empty.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     if target is None or not np.any(target) or not len(masks):
         return None, 0.0
@@ -84,7 +84,7 @@ class AgentOracle:
     iou : float, IoU at which a detection is the goal
     fires : str, ``"per_event"`` or ``"per_run"`` (:data:`ORACLE_FIRES`, module docstring)
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     def __init__(

@@ -20,7 +20,7 @@ coordinate:
 - ``revisit``: ``(t, s)`` when step ``t`` is a ground-truth revisit of the place of step ``s``
   (the agent looks up its own pose at ``s``).
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -78,7 +78,7 @@ class OracleChannel:
     carries_goal : bool, the evaluation fills ``goal_mask`` (recognition oracle)
     carries_revisits : bool, the evaluation fills ``revisit`` (loop oracle)
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     step: int = -1

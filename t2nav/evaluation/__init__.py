@@ -1,6 +1,6 @@
 """Evaluation: metrics, resumable parallel runs, calibration, the paper's tables and figures.
 
-Five subpackages, each importing only those listed before it (notebook 06):
+Five subpackages, each importing only those listed before it (notebooks 06-08):
 
 - :mod:`~t2nav.evaluation.metrics` - how one episode is scored: ``episode`` (the one success /
   SPL / distance, at 1.0 m and 0.1 m), ``loops`` (ground-truth revisits, loop detections

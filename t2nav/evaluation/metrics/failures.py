@@ -49,7 +49,7 @@ goal; a budget-spent episode is split only by sight (7, 8). Worlds without a sce
 (HM3D) give no other instances: classes 3 and 4 do not occur there, and the goal is its
 centre point (radius 0).
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -93,7 +93,7 @@ FAILURE_CLASSES = SUCCESSES + FAILURES
 class FailureConfig:
     """The scorer's criteria (part of the result schema: changing one is a schema bump).
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     seen_fraction: float = 0.005  # design: share of a frame; the generator's context share
@@ -135,7 +135,7 @@ class EpisodeFacts:
     other_instance_m : float, stop position to the nearest other same-category instance
         that is no twin (inf: none)
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     stop_kind: str
@@ -158,7 +158,7 @@ def frames_seen(goal_pixels, frame_pixels: int, config: FailureConfig | None = N
     goal_pixels : (T + 1,) int, goal pixels of each agent frame
     frame_pixels : int, pixels of one frame (H * W)
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cfg = config or FailureConfig()
     px = np.asarray(goal_pixels, dtype=np.int64).reshape(-1)
@@ -186,7 +186,7 @@ def failure_class(facts: EpisodeFacts, config: FailureConfig | None = None) -> s
     ValueError
         For a ``stop_kind`` outside verified / final_guess / none, or a success without STOP.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cfg = config or FailureConfig()
     f = facts

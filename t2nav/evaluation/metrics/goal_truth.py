@@ -13,7 +13,7 @@ of it reaches the agent.
   the episode's start (the record's first position and ``episode.start_yaw``,
   :func:`t2nav.core.frames.episode_to_world`).
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -79,7 +79,7 @@ def target_positions(record: EpisodeRecord, start_yaw: float) -> list[tuple[int,
     position) or, when the step has none (the final guess), the node's final scene-graph
     position; steps without a target are skipped.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     nodes = {}
     for n in (record.agent.scene_graph or {}).get("nodes", []):
@@ -98,7 +98,7 @@ def target_positions(record: EpisodeRecord, start_yaw: float) -> list[tuple[int,
 
 def goal_reached(world: Any, positions: np.ndarray, success_distance_m: float) -> bool:
     """Whether any position (T + 1, 3) lies within ``success_distance_m`` (geodesic) of a
-    goal view point. Introduced in notebook 06."""
+    goal view point. Introduced in notebook 07."""
     uniq = np.unique(np.round(np.asarray(positions, dtype=float), 4), axis=0)
     return any(float(world.geodesic_distance_to_goal(p)) < success_distance_m for p in uniq)
 
@@ -126,7 +126,7 @@ def episode_facts(
     success : bool, success at ``config.success_distance_m``
     distance_to_goal_m : float, final distance to the nearest view point, metres
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cfg = config or FailureConfig()
     goal_id = int(episode.goal_object_id)

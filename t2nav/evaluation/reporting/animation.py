@@ -3,7 +3,7 @@
 :class:`RecordingWorld` wraps any World and keeps the frames; :func:`episode_gif` runs one
 episode through it and :func:`write_gif` writes them (imageio, imported on use).
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from t2nav.agent.episode import run_episode
 class RecordingWorld:
     """Wraps a World and keeps every observation's RGB (and the goal image) for an animation.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
 
     def __init__(self, world):
@@ -69,7 +69,7 @@ def write_gif(
     ``scale`` repeats pixels, ``every`` keeps every n-th frame; the goal image (H', W', 3)
     stands 4 px to the right of each frame. Returns ``path``.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     import imageio.v3 as iio
 
@@ -85,7 +85,7 @@ def write_gif(
 def episode_gif(world, episode, agent, path, episode_fn=run_episode, seed: int = 0, **kw) -> Path:
     """Run ``episode`` once with ``agent`` and write its animation to ``path`` (GIF).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     rec = RecordingWorld(world)
     episode_fn(rec, episode, agent, seed=seed)

@@ -9,9 +9,9 @@
   listed, with their count; "fixed" rows go from a failure to a success, "broken" ones the
   other way, "changed" ones from one failure (or success) class to another.
 - :func:`plot_failure_breakdown`: stacked bars of the breakdown, one bar per configuration
-  (notebook 06 draws it).
+  (notebook 07 draws it).
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ def failure_counts(lines: Sequence[dict[str, Any]]) -> dict[str, int]:
     ValueError
         If a line's ``failure`` is not a known class (names the episode and the value).
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     out = {c: 0 for c in FAILURE_CLASSES}
     for ln in lines:
@@ -82,7 +82,7 @@ def failures_table(runs: dict) -> Table:
     ----------
     runs : {perception: {config: result lines}} or one run's {config: result lines}
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cols = ["Perception", "Configuration", "N", *FAILURE_CLASSES]
     rows = []
@@ -116,7 +116,7 @@ def failures_table(runs: dict) -> Table:
 def transitions(base_lines, other_lines) -> Counter:
     """``Counter`` of (baseline class, other class) over the episodes both ran.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     base = {line_key(ln): ln["failure"] for ln in base_lines}
     return Counter(
@@ -139,7 +139,7 @@ def transitions_table(runs: dict) -> Table:
     ----------
     runs : {perception: {config: result lines}} or one run's {config: result lines}
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cols = ["Perception", "Module", "Baseline class", "Class with module", "Kind", "Episodes"]
     rows, summary = [], []
@@ -191,7 +191,7 @@ def plot_failure_breakdown(runs: dict, perception: str | None = None, ax=None):
     -------
     The axes.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     import matplotlib.pyplot as plt
 

@@ -55,7 +55,7 @@ def pick_episodes(
 
     Ties are broken by key, so the choice is a stated rule, never a hand pick.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     by_b = {line_key(ln): ln for ln in lines_b}
     scored = []
@@ -96,7 +96,7 @@ def plot_run_on_map(
     -------
     matplotlib.axes.Axes
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     ax = _axes(ax, (5, 5))
     if base:
@@ -171,7 +171,7 @@ def comparison_figures(
     -------
     (fig6, fig7) : matplotlib figures
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     import matplotlib.pyplot as plt
 

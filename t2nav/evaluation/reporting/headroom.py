@@ -15,7 +15,7 @@ is exploration and stopping. ``+loops_oracle`` against the plain ``full`` separa
 detector (replaced by the truth) from its response (kept): if the response fed with true
 revisits changes nothing either, the null result is the response's.
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def load_headroom(run_dir: str | Path) -> dict[str, list]:
     """``{config: lines}`` of the headroom configurations present in
     ``<run_dir>/learned/`` (or ``run_dir`` itself when it holds them flat).
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     run_dir = Path(run_dir)
     nested = run_dir / HEADROOM_PERCEPTION
@@ -61,7 +61,7 @@ def load_headroom(run_dir: str | Path) -> dict[str, list]:
 def has_oracle_runs(runs: dict) -> bool:
     """Whether ``runs`` ({config: lines}) holds any oracle configuration.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     return any(parse_config_name(c)[1] for c in runs)
 
@@ -70,7 +70,7 @@ def failure_breakdown(lines: Sequence[dict[str, Any]]) -> str:
     """``"class n, ..."`` of the lines' ``failure`` field (most frequent first), or ``"–"``
     when the lines carry none.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     counts: dict[str, int] = {}
     for ln in lines:
@@ -95,7 +95,7 @@ def headroom_table(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
     ValueError
         A line whose ``recognition`` / ``loops`` disagree with its configuration's name.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cols = ["Configuration", "Recognition", "Loops", "N", "SR", "SPL"]
     cols += ["ΔSR", "ΔSR ep.", "ΔSPL", "ΔSPL ep.", "Failures"]

@@ -15,7 +15,7 @@ One block of rows per perception; a note gives TSLC's loop-detection precision a
 per configuration against the same ground truth
 (:func:`t2nav.evaluation.reporting.stops_loops.loop_scores`).
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ MODULE_PAIRS = (
 def episode_groups(without_lines) -> list[tuple[str, set]]:
     """The four subsets of episode keys: look-alike or not, true loops (without the module) or not.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     keys = {line_key(ln) for ln in without_lines}
     look = {line_key(ln) for ln in without_lines if ln["lookalike"]}
@@ -63,7 +63,7 @@ def module_effects(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Tabl
     resample the subset's houses (:func:`~t2nav.evaluation.reporting.stats.clustered_difference`)
     and, beside them, the episode-level ones.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     cols = ["Perception", "Module", "Comparison", "Episodes", "N", "Houses"]
     cols += ["ΔSR@1.0m", "ΔSR ep.", "ΔSPL@1.0m", "ΔSPL ep."]

@@ -17,7 +17,7 @@ correction. Houses needed for a target Δ scales the clustered SE by ``sqrt(H / 
 like the ones measured, as many episodes each) and takes the smallest ``H'`` whose detectable Δ
 is at most the target.
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ def clustered_se(d: Sequence[float], houses: Sequence[Any]) -> float:
     ValueError
         If fewer than two houses are given.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     x = np.asarray(d, dtype=np.float64).reshape(-1)
     sums, counts = cluster_totals(x, houses, "houses")
@@ -76,7 +76,7 @@ def clustered_se(d: Sequence[float], houses: Sequence[Any]) -> float:
 def episode_se(d: Sequence[float]) -> float:
     """Standard error ``s / sqrt(n)`` of the mean of ``d`` (episodes independent).
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     x = np.asarray(d, dtype=np.float64).reshape(-1)
     if x.size < 2:
@@ -89,7 +89,7 @@ def detectable_delta(se: float, dof: int, alpha: float = ALPHA, power: float = P
 
     ``(t_{1 - alpha/2, dof} + t_{power, dof}) * se``.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     if dof < 1:
         raise ValueError(f"dof must be >= 1, got {dof!r}")
@@ -105,7 +105,7 @@ def houses_needed(
 
     The clustered SE measured on ``n_houses`` houses scales as ``sqrt(n_houses / H')``.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     if not target > 0.0:
         raise ValueError(f"target must be > 0, got {target!r}")
@@ -120,7 +120,7 @@ def houses_needed(
 def paper_gains() -> dict[tuple[str, str], float]:
     """``{(config, "sr" | "spl"): gain}``: the paper's Table II gains over its baseline.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     rows = {r.config: r for r in TABLE2_PAPER}
     base = rows["baseline"]
@@ -136,7 +136,7 @@ def power_rows(runs: dict) -> list[dict[str, Any]]:
     ----------
     runs : {perception: {config: result lines}} or one run's {config: result lines}
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     gains = paper_gains()
     out = []
@@ -173,7 +173,7 @@ def power_rows(runs: dict) -> list[dict[str, Any]]:
 def power_table(runs: dict) -> Table:
     """The ``power`` table: what the split resolves for each Table II comparison.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cols = ["Perception", "Comparison", "Metric", "N", "Houses", "Δ", "SE", "SE ep."]
     cols += ["MDE 80%", "MDE ep.", "Paper's gain", "Paper's gain ≥ MDE", "Houses for paper's"]

@@ -64,7 +64,7 @@ def bootstrap_means(
     -------
     (n_resamples,) float
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     x = _as_array(values, "values")
     if n_resamples < 1:
@@ -112,7 +112,7 @@ def cluster_totals(
     -------
     sums, counts : (k,) float arrays for the k distinct labels of ``clusters``
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     labels = list(clusters)
     if len(labels) != values.size:
@@ -146,7 +146,7 @@ def cluster_bootstrap_means(
     -------
     (n_resamples,) float
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     x = _as_array(values, "values")
     if n_resamples < 1:
@@ -170,7 +170,7 @@ def cluster_bootstrap_ci(
     -------
     (low, high) : floats in the units of ``values``
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     if not 0.0 < confidence < 1.0:
         raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
@@ -297,7 +297,7 @@ def paired_values(
     d : (n,) float, percent points, in the order of ``lines_a``
     houses : n ``scene_id`` strings
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     by_id = {line_key(ln): ln for ln in lines_b}
     common = [ln for ln in lines_a if line_key(ln) in by_id]
@@ -311,7 +311,7 @@ def paired_values(
 class ClusteredDifference:
     """A paired Δ (percent points) with its house-level and episode-level intervals.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     houses: Estimate
@@ -333,7 +333,7 @@ def clustered_difference(
     The house-level interval resamples ``scene_id`` clusters of the paired differences
     (:func:`cluster_bootstrap_ci`); the episode-level one is :func:`paired_difference`'s.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     d, houses = paired_values(lines_a, lines_b, field)
     lo, hi = cluster_bootstrap_ci(d, houses, confidence, n_resamples, seed)

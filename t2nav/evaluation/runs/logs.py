@@ -7,10 +7,10 @@ records (:func:`read_log`), so trajectories and frontier goals are read by field
   one file per episode, ``<log_dir>/<scene>__<episode id>.json.gz`` (:func:`log_path`).
 - **Slim** (:func:`slim_record`): world positions rounded to 0.1 mm; per-step beliefs and
   per-step part timings and the final scene-graph snapshot dropped. What the figures and
-  notebook 06 use stays: positions, actions, per-step poses, targets and sub-goals (hence the
+  notebook 08 use stays: positions, actions, per-step poses, targets and sub-goals (hence the
   frontier goals, :meth:`AgentLog.frontier_goals`), loop detections and verifications.
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ POSITION_DECIMALS = 4
 def slim_record(record: EpisodeRecord) -> EpisodeRecord:
     """A copy of ``record`` without what the figures never read (a few kB per episode).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     steps = [dataclasses.replace(s, beliefs={}, ms={}) for s in record.agent.steps]
     agent = dataclasses.replace(record.agent, steps=steps, scene_graph=None)
@@ -45,7 +45,7 @@ def log_path(log_dir: str | Path, key: str) -> Path:
 
     ``key`` is :func:`t2nav.evaluation.runs.datasets.episode_key`'s ``"<scene>/<episode id>"``.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     return Path(log_dir) / (key.replace("/", "__") + ".json.gz")
 
@@ -53,7 +53,7 @@ def log_path(log_dir: str | Path, key: str) -> Path:
 def write_log(log_dir: str | Path, key: str, record: EpisodeRecord) -> Path:
     """Write :func:`slim_record` of ``record`` to :func:`log_path` atomically; return the path.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     path = log_path(log_dir, key)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -73,7 +73,7 @@ def read_log(path: str | Path) -> EpisodeRecord:
     ValueError
         If the file holds no episode record of this kit's record schema (names the file).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     with gzip.open(path, "rt", encoding="utf-8") as fh:
         doc = json.load(fh)

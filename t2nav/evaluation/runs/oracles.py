@@ -15,7 +15,7 @@
   :func:`t2nav.topology.revisits.true_revisits`'s definition (r = 1.0 m, k = 30 steps, away
   2.0 m) to the world positions as they come, giving the revisited step, never a position.
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ class OnlineRevisits:
     ----------
     r, k, away : return radius (m), minimum gap (steps), excursion distance (m)
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     def __init__(
@@ -76,7 +76,7 @@ class OracleWorld:
 
     The frames pass through unchanged (the same objects): the episode loop divides them.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     def __init__(self, world, channel: OracleChannel, goal_id: int) -> None:
@@ -131,7 +131,7 @@ def oracle_episode(world, episode, agent, seed: int = 0, max_steps=None, callbac
     The channel carries the goal mask when ``agent.config.recognition`` is ``"oracle"`` and
     the revisits when its loop mode is; an agent configured with neither refuses it.
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
     cfg = agent.config
     channel = OracleChannel(

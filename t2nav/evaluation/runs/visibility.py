@@ -21,7 +21,7 @@ The wrapper passes every observation through unchanged (the same object) and for
 other attribute to the wrapped world, so the agent's actions are identical with and without
 it (tested under oracle and learned perception).
 
-Introduced in notebook 06.
+Introduced in notebook 07.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ class GoalVisibility:
         frame first (T + 1 entries after T steps)
     frame_pixels : int, pixels of one agent frame (H * W)
 
-    Introduced in notebook 06.
+    Introduced in notebook 07.
     """
 
     def __init__(self, world: Any) -> None:
