@@ -7,6 +7,10 @@ go idle. Kernels run with ``T2NAV_FAST=1``. A notebook passes when it finishes i
 no error and no stderr block, and every figure is an image that loaded. The stitched
 screenshot of each notebook goes to ``results/browser/<notebook>.png`` (a CI artifact).
 
+A notebook also fails when its page runs longer than ``MAX_HEIGHT_PX`` (25,000 CSS px, about
+25 screens at the course's figure size): one that long teaches more than one idea and is to be
+split (as 06_results was into 06-08). Each notebook's height is printed.
+
 ``T2NAV_BROWSER_NOTEBOOKS=00_tour,01_temporal_memory`` restricts the run;
 ``T2NAV_BROWSER_TIMEOUT`` (seconds per notebook, default 300) bounds each Run All.
 """
@@ -21,12 +25,13 @@ from pathlib import Path
 
 import pytest
 from browser.lab import Lab, chromium_driver, missing_prerequisite
-from browser.notebook import run_all, save_and_close, screenshot_notebook
+from browser.notebook import notebook_height, run_all, save_and_close, screenshot_notebook
 
 REPO = Path(__file__).resolve().parents[1]
 JUPYTER = REPO / ".venv" / "bin" / "jupyter"
 SHOTS = REPO / "results" / "browser"
 TIMEOUT_S = float(os.environ.get("T2NAV_BROWSER_TIMEOUT", "300"))
+MAX_HEIGHT_PX = 25_000
 
 
 def _notebooks() -> list[Path]:
@@ -70,11 +75,13 @@ def driver():
 def test_notebook_runs_clean_in_jupyterlab(lab, driver, nb_path):
     report = run_all(driver, lab.url(nb_path.name), TIMEOUT_S)
     shot = screenshot_notebook(driver, SHOTS / f"{nb_path.stem}.png")
+    height = notebook_height(driver)
     save_and_close(driver)
     lab.shutdown_kernels()
     print(
         f"{nb_path.stem}: {report.seconds:.1f} s, {len(report.images)} figure(s), "
-        f"{report.widgets} slider(s), output area {report.output_width} px wide; {shot}"
+        f"{report.widgets} slider(s), output area {report.output_width} px wide, "
+        f"{height} px high; {shot}"
     )
     assert report.finished, f"Run All did not finish within {TIMEOUT_S:.0f} s"
     problems = "\n".join(f"  cell {i} {kind}: {text.strip()}" for i, kind, text in report.problems)
@@ -82,6 +89,7 @@ def test_notebook_runs_clean_in_jupyterlab(lab, driver, nb_path):
     assert report.stderr_blocks == 0, f"{report.stderr_blocks} stderr block(s) shown"
     broken = [im for im in report.images if not (im[0] and im[1] > 0 and im[2] > 0)]
     assert not broken, f"{len(broken)} of {len(report.images)} figure(s) did not render"
+    assert height <= MAX_HEIGHT_PX, f"{height} px high (> {MAX_HEIGHT_PX}): split the notebook"
 
 
 PROBE = """import t2nav

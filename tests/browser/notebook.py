@@ -171,6 +171,12 @@ def screenshot_notebook(driver, path: Path, max_shots: int = 60) -> Path:
     return path
 
 
+def notebook_height(driver) -> int:
+    """Height of the active notebook's scrolled content in CSS px (after a screenshot has
+    scrolled through it, so every cell has been laid out)."""
+    return int(round(driver.execute_script(_SCROLLER)[4]))
+
+
 def save_and_close(driver) -> None:
     """Shut the notebook's kernel down and save the (temporary) copy, so leaving is quiet."""
     driver.execute_script(
