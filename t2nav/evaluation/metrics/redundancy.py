@@ -26,7 +26,7 @@ measure it on every result line, after the episode or beside it, never changing 
   10, 20, ... steps, and last the final area when the step count is not a multiple of 10
   (entry ``i`` is the area after ``min(10 (i + 1), T)`` steps), rounded to 0.01 m².
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ def redundant_steps(positions, cell_m: float = CELL_M, min_gap: int = GAP_STEPS)
     -------
     (T,) bool array
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     p = np.asarray(positions, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] not in (2, 3):
@@ -110,7 +110,7 @@ def known_area_m2(occ) -> float:
     ``occ`` is a :class:`~t2nav.mapping.occupancy.OccupancyMap` (its ``unknown`` mask and
     ``cell_m``); it is read, never written.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     unknown = occ.unknown
     return float((unknown.size - np.count_nonzero(unknown)) * float(occ.cell_m) ** 2)
@@ -126,7 +126,7 @@ class Coverage:
     final : float, m² at the end of the episode
     steps : int, the episode's actions
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
 
     areas: dict[int, float]
@@ -143,7 +143,7 @@ class CoverageProbe:
     no coverage (:meth:`finish` returns None). The map is only read: the agent acts as
     without the probe.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
 
     def __init__(self, agent, every: int = COVERAGE_EVERY_STEPS) -> None:
@@ -216,7 +216,7 @@ def redundancy_fields(record: EpisodeRecord, coverage: Coverage | None) -> dict:
     ``revisit_steps_exploring`` (int, None without step modes), ``area_seen_m2_at``
     ({"100", "250", "500"} -> m²), ``new_area_per_m`` (m²/m), ``coverage_curve_m2`` (list of m²)
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     n = len(record.actions)
     red = redundant_steps(record.positions[:n])

@@ -13,7 +13,7 @@ The fields are the result lines' (schema 5, :mod:`t2nav.evaluation.metrics.redun
   known area of the agent's map against steps, with a house-clustered 95% band; an episode
   that ended keeps its final area.
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ QUANTITIES = (
 def has_redundancy(runs: dict) -> bool:
     """Whether any line of ``runs`` ({perception: {config: lines}}) carries the fields.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     per = by_perception(runs)
     return any("redundant_share_30" in ln for r in per.values() for c in r.values() for ln in c)
@@ -106,7 +106,7 @@ def redundancy_table(runs: dict, n_resamples: int = 10_000, seed: int = 0) -> Ta
     ----------
     runs : {perception: {config: result lines}} or one run's {config: result lines}
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     cols = ["Perception", "Configuration", "N", "Houses"]
     for label, *_ in QUANTITIES:
@@ -185,7 +185,7 @@ def mean_coverage(lines: Sequence[dict[str, Any]], n_resamples: int = 2_000, see
         If ``lines`` is empty or a line has no ``coverage_curve_m2`` (schema 4, or an agent
         without a map): names the episode.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     if not lines:
         raise ValueError("lines is empty: no coverage curves")
@@ -217,7 +217,7 @@ def coverage_curves(files_or_lines, ax=None, n_resamples: int = 2_000, seed: int
     -------
     the axes
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     if isinstance(files_or_lines, dict):
         sources = [(str(k), _as_lines(v)) for k, v in files_or_lines.items()]

@@ -15,7 +15,7 @@ chosen ones fall among all the choices the paper leaves open.
 (Markdown, LaTeX, JSON), :func:`specification_csv` the same rows as numbers, and
 :func:`specification_curve` the effects sorted with their intervals (a figure for notebooks).
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ class SpecRow:
         points against the baseline
     chosen : bool, the train selection chose this file's readings
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
 
     file: StudyFile
@@ -76,7 +76,7 @@ class SpecRow:
 def check_same_episodes(f: StudyFile, base: StudyFile) -> None:
     """Raise ValueError naming both files unless they hold the same episodes.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     a = {line_key(ln) for ln in f.lines}
     b = {line_key(ln) for ln in base.lines}
@@ -91,7 +91,7 @@ def check_same_episodes(f: StudyFile, base: StudyFile) -> None:
 
 
 def percent(lines: Sequence[dict[str, Any]], field: str) -> float:
-    """Mean of ``field`` over ``lines`` in percent. Introduced in notebook 06."""
+    """Mean of ``field`` over ``lines`` in percent. Introduced in notebook 08."""
     return 100.0 * sum(float(ln[field]) for ln in lines) / len(lines)
 
 
@@ -117,7 +117,7 @@ def specification_rows(
     ValueError
         A block without exactly one baseline, or a file whose episodes are not its baseline's.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     files = _as_files(study)
     rows = []
@@ -143,7 +143,7 @@ def specification_rows(
 def study_runs(files: Sequence[StudyFile]) -> dict[str, dict[str, list]]:
     """``{perception: {"<explorer>/<name>": lines}}``, the form the provenance caption reads.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     out: dict[str, dict[str, list]] = {}
     for f in files:
@@ -154,13 +154,13 @@ def study_runs(files: Sequence[StudyFile]) -> dict[str, dict[str, list]]:
 def run_names(files: Sequence[StudyFile]) -> list[str]:
     """The ``"<explorer>/<name>"`` keys of :func:`study_runs`, in the order of ``files``.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     return list(dict.fromkeys(f"{f.explorer}/{f.name}" for f in files))
 
 
 def selection_note(selection: Mapping[str, Any] | None) -> str:
-    """What the chosen mark means, naming the chosen values. Introduced in notebook 06."""
+    """What the chosen mark means, naming the chosen values. Introduced in notebook 08."""
     if selection is None:
         return "No train selection record given: no row is marked chosen."
     said = ", ".join(f"{k} = {v}" for k, v in sorted(selection.items()))
@@ -183,7 +183,7 @@ def specification_table(
     study : a study root or its files
     selection : chosen values (dotted agent field -> value) or None
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     files = _as_files(study)
     spec = specification_rows(files, selection, n_resamples, seed)
@@ -230,7 +230,7 @@ def specification_table(
 def specification_csv(rows: Sequence[SpecRow]) -> str:
     """The rows as CSV numbers (percent; Δ with its house-clustered interval), one per file.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
@@ -262,7 +262,7 @@ def specification_curve(rows: Sequence[SpecRow], ax=None, metric: str = "sr"):
     -------
     the axes (x: Δ in percent points; y: one row per file, smallest effect at the bottom)
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     if metric not in ("sr", "spl"):
         raise ValueError(f"metric must be 'sr' or 'spl', got {metric!r}")

@@ -17,7 +17,7 @@ stays :func:`t2nav.evaluation.reporting.paper_tables.table_two`.
 :data:`PARAMS_FILE`, from which :func:`check_study_tables`
 regenerates them byte for byte.
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def row_file(
     ValueError
         More than one file fits (the message names them).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     found = [
         f
@@ -122,7 +122,7 @@ def _kit_cells(f: StudyFile | None, base: StudyFile | None, n_resamples: int, se
 
 
 def chosen_note(selection: Mapping[str, Any] | None) -> str:
-    """Which files fill the chosen rows, naming the chosen values. Introduced in notebook 06."""
+    """Which files fill the chosen rows, naming the chosen values. Introduced in notebook 08."""
     if selection is None:
         return "No train selection record given: the rows of the chosen readings are left out."
     said = ", ".join(f"{k} = {v}" for k, v in sorted(selection.items()))
@@ -146,7 +146,7 @@ def table_two_explorers(
     selection : the chosen values (dotted agent field -> value); None leaves the chosen rows
         out
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     files = load_study(study) if isinstance(study, (str, Path)) else list(study)
     perceptions = [p for p in TABLE_ORDER if any(f.perception == p for f in files)]
@@ -215,7 +215,7 @@ def write_study_tables(
     ``out_dir``, and :data:`PARAMS_FILE` (the selection, resamples, seed, and the commit, tree
     and command the tables were written by).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     files = load_study(study)
     out_dir = Path(out_dir)
@@ -254,7 +254,7 @@ def check_study_tables(study: str | Path, tables_dir: str | Path | None = None) 
     """Problems where a study's tables (default ``<study>/tables``) do not regenerate byte for
     byte from its lines with the arguments of their :data:`PARAMS_FILE`.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     shipped = Path(tables_dir) if tables_dir is not None else Path(study) / "tables"
     params_path = shipped / PARAMS_FILE

@@ -13,7 +13,7 @@ The train selection (which reading of each module was chosen) is a JSON record w
 ``"chosen"`` maps dotted agent fields to values, e.g. ``{"term.reading": "view_evidence",
 "navigator.loop_response": "visited_cost", "tslc.mode": "segments"}`` (:func:`load_selection`).
 
-Introduced in notebook 06.
+Introduced in notebook 08.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ TODAY = {
 def field_module(key: str) -> str | None:
     """The module (``"TeRM"`` / ``"TSLC"``) a dotted field belongs to, or None.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     for module, prefixes in MODULE_FIELDS.items():
         if any(key == p or (p.endswith(".") and key.startswith(p)) for p in prefixes):
@@ -68,7 +68,7 @@ def field_module(key: str) -> str | None:
 def value_at(agent: Any, key: str) -> Any:
     """The value of dotted field ``key`` (``"term.reading"``) of an agent configuration.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     holder = agent
     for part in key.split("."):
@@ -89,7 +89,7 @@ class StudyFile:
 
     Two objects are equal only when they are the same object (one per file).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
 
     path: Path
@@ -148,7 +148,7 @@ def read_study_file(path: Path, perception: str, explorer: str) -> StudyFile:
         No YAML beside it, no lines, lines of several hashes or of another perception, a hash
         other than the YAML's, or a YAML whose perception / explorer is not the folder's.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     yaml_path = config_path(path)
     if not yaml_path.is_file():
@@ -189,7 +189,7 @@ def load_study(root: str | Path) -> list[StudyFile]:
     ValueError
         ``root`` holds no result file, or a file fails :func:`read_study_file`.
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     root = Path(root)
     out = []
@@ -216,7 +216,7 @@ def baseline_of(files: Sequence[StudyFile], explorer: str, perception: str) -> S
     ValueError
         None or more than one (the message names the folder or the files).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     found = [
         f
@@ -247,7 +247,7 @@ def load_selection(path: str | Path) -> dict[str, Any]:
         Not a mapping, or a field no agent configuration has or a value it cannot take (the
         message names the file and field).
 
-    Introduced in notebook 06.
+    Introduced in notebook 08.
     """
     if not Path(path).is_file():
         raise ValueError(f"selection record {str(path)!r}: no such file")
