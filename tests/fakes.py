@@ -337,6 +337,8 @@ LINE_DEFAULTS = {
     "area_seen_m2_at": None,
     "new_area_per_m": None,
     "coverage_curve_m2": None,
+    "loop_detections_previous": 0,
+    "loop_detections_zero": 0,
     "distractors": 1,
     "lookalike": False,
     "data_hash": "",

@@ -244,3 +244,23 @@ def test_calibration_sweeps_score_tslc_strictly_or_leniently():
         tslc_rows([{**_sweep_run(pos, 0), "xz": None}], 0.5, 10, "strict")
     with pytest.raises(ValueError, match="truth"):
         tslc_rows([_sweep_run(pos, 0)], 0.5, 10, "loose")
+
+
+def test_detection_fields_count_matches_of_the_previous_signature_and_zero_distances():
+    from types import SimpleNamespace
+
+    from t2nav.core.record import LoopEvent
+    from t2nav.evaluation.metrics.loops import detection_fields
+
+    ev = [
+        LoopEvent(30, 20, np.zeros(2), 1.0, 0.0),  # previous signature, distance 0
+        LoopEvent(40, 30, np.zeros(2), 0.9, 0.2),  # previous signature only
+        LoopEvent(90, 20, np.zeros(2), 1.0, 0.0),  # distance 0 only
+        LoopEvent(95, 40, np.zeros(2), 0.5, 1.3),  # neither
+    ]
+    record = SimpleNamespace(agent=SimpleNamespace(loop_detections=ev))
+    assert detection_fields(record, 10) == {
+        "loop_detections_previous": 2,
+        "loop_detections_zero": 2,
+    }
+    assert detection_fields(record, 5) == {"loop_detections_previous": 0, "loop_detections_zero": 2}

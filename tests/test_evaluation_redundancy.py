@@ -14,7 +14,6 @@ from t2nav import cli
 from t2nav.core.record import AgentLog, EpisodeRecord, RunTimings, StepRecord
 from t2nav.evaluation.cli.provenance import current_runs, file_problems
 from t2nav.evaluation.metrics.redundancy import (
-    REDUNDANCY_FIELDS,
     CoverageProbe,
     known_area_m2,
     redundancy_fields,
@@ -176,7 +175,7 @@ def _line5(**kw):
 
 
 def _as_schema4(line):
-    return {k: v for k, v in line.items() if k not in REDUNDANCY_FIELDS} | {"schema": 4}
+    return {k: v for k, v in line.items() if k not in R.ADDED_IN_SCHEMA[5]} | {"schema": 4}
 
 
 def test_a_schema_4_shipped_line_passes_against_a_schema_5_rerun():

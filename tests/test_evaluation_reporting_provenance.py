@@ -42,6 +42,7 @@ def _lines(cfg, succ, perception="oracle", houses=None, commit=A, **extra):
         versions={},
         redundant_share_30=None, revisit_steps_exploring=None, area_seen_m2_at=None,
         new_area_per_m=None, coverage_curve_m2=None,
+        loop_detections_previous=0, loop_detections_zero=0,
     )  # fmt: skip
     return [
         R.make_line(

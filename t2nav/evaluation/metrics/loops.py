@@ -64,7 +64,9 @@ from t2nav.topology.revisits import (
 )
 
 __all__ = [
+    "DETECTION_FIELDS",
     "LoopTruth",
+    "detection_fields",
     "loop_events",
     "loop_truth",
     "position_modes",
@@ -225,6 +227,29 @@ def position_modes(record: EpisodeRecord) -> list[str]:
     if not modes:
         return [LEGACY_MODE] * len(record.positions)
     return modes + [modes[-1]]
+
+
+#: Result-line fields (schema 5) that say what TSLC's detections matched (issue 27).
+DETECTION_FIELDS = ("loop_detections_previous", "loop_detections_zero")
+
+
+def detection_fields(record: EpisodeRecord, interval_steps: int) -> dict[str, int]:
+    """How many of the episode's TSLC detections matched the previous signature
+    (``t - matched_step == interval_steps``) and how many lay at distance exactly 0.
+
+    With ``loop_detections`` of the line they give the two shares of
+    :func:`t2nav.topology.diagnostics.detection_diagnostics`: a detection that only says "the
+    diagram has not changed" matches its previous signature at distance 0.
+
+    Introduced in notebook 08.
+    """
+    ev = record.agent.loop_detections
+    return {
+        "loop_detections_previous": sum(
+            int(e.t) - int(e.matched_step) == int(interval_steps) for e in ev
+        ),
+        "loop_detections_zero": sum(float(e.distance) == 0.0 for e in ev),
+    }
 
 
 def record_loop_truth(record: EpisodeRecord, window: int = TSLCConfig.interval_steps) -> LoopTruth:

@@ -42,7 +42,7 @@ from t2nav.core.record import EpisodeRecord
 from t2nav.evaluation.metrics.episode import metric_key, record_metrics
 from t2nav.evaluation.metrics.failures import FailureConfig, failure_class
 from t2nav.evaluation.metrics.goal_truth import episode_facts
-from t2nav.evaluation.metrics.loops import record_loop_truth
+from t2nav.evaluation.metrics.loops import detection_fields, record_loop_truth
 from t2nav.evaluation.metrics.redundancy import Coverage, CoverageProbe, redundancy_fields
 from t2nav.evaluation.runs.datasets import episode_key
 from t2nav.evaluation.runs.lines import inference_backends, make_line, package_versions
@@ -217,6 +217,7 @@ def result_line(
         loop_detections_true_strict=loops.detections_true_strict,
         loop_true_events_by_mode=loops.events_by_mode,
         **redundancy_fields(record, coverage),
+        **detection_fields(record, job.agent_config.tslc.interval_steps),
         distractors=int(distractors),
         lookalike=bool(info.get("lookalike", False)),
         data_hash=str(data_hash),

@@ -60,6 +60,7 @@ from pathlib import Path
 from typing import Any
 
 from t2nav.agent.hashing import HASH_RULE
+from t2nav.evaluation.metrics.loops import DETECTION_FIELDS
 from t2nav.evaluation.metrics.redundancy import REDUNDANCY_FIELDS
 from t2nav.perception.backends import backend_of
 from t2nav.perception.components import NETWORK_DETECTORS, NETWORK_ENCODERS
@@ -71,7 +72,7 @@ SCHEMA_VERSION = 5
 READABLE_SCHEMAS = (4, 5)
 
 #: Fields each schema added over the one before it (those of the readable schemas).
-ADDED_IN_SCHEMA = {5: REDUNDANCY_FIELDS}
+ADDED_IN_SCHEMA = {5: REDUNDANCY_FIELDS + DETECTION_FIELDS}
 
 #: Fields of a result line, in the order they are written.
 FIELDS = (
