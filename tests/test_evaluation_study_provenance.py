@@ -125,10 +125,10 @@ def test_an_edited_table_or_another_selection_fails(root):
     assert problems == [f"{table}: differs from the table regenerated from the lines"]
     other = {"term.reading": "twin_aware"}
     problems = check_study_root(root, rerun=False, selection=other)["tables"]
-    assert (
-        len(problems) == 2
-        and "field 'selection' is {'term.reading': 'view_evidence'}" in (problems[1])
+    assert len(problems) == 2 and problems[0].endswith(
+        "differs from the table regenerated from the lines"
     )
+    assert "field 'selection' is {'term.reading': 'view_evidence'}" in problems[1]
 
 
 @needs_git
@@ -153,13 +153,17 @@ def test_list_gives_study_roots_beside_run_folders(root, capsys):
     parent = root.parent
     (parent / "old").mkdir()
     (parent / "old" / "full.jsonl").write_text('{"schema":1}\n')
-    assert current_runs(parent)[0] == [] and current_studies(parent) == ([root], [])
+    run = parent / "embedded_ci"  # a run folder of the current schema: <perception>/<config>
+    (run / "oracle").mkdir(parents=True)
+    shutil.copy(root / "spec" / "oracle" / "unigoal" / "baseline.jsonl", run / "oracle")
+    assert current_runs(parent)[0] == [run] and current_studies(parent) == ([root], [])
     assert not any("study_ci" in why for why in current_runs(parent)[1])
     assert cli_provenance.main(["list", "--root", str(parent)]) == 0
     out, err = capsys.readouterr()
-    assert out.split() == [str(root)] and "field 'schema' is 1" in err
-    assert cli_provenance.main(["list", "--root", str(parent), "--kind", "runs"]) == 0
-    assert capsys.readouterr().out == ""
+    assert out.split() == [str(run), str(root)] and "field 'schema' is 1" in err
+    for kind, listed in (("runs", run), ("study", root)):
+        assert cli_provenance.main(["list", "--root", str(parent), "--kind", kind]) == 0
+        assert capsys.readouterr().out.split() == [str(listed)]
     path = root / TERM
     path.write_bytes(path.read_bytes()[:-5])  # a torn last line: an error, never a skip
     assert cli_provenance.main(["list", "--root", str(parent), "--kind", "study"]) == 1

@@ -129,9 +129,8 @@ def _label(root: Path, f: StudyFile) -> str:
 
 def _runs(root: Path, study: dict[str, list[StudyFile]]) -> dict[str, dict[str, list]]:
     runs: dict[str, dict[str, list]] = {}
-    for files in study.values():
-        for f in files:
-            runs.setdefault(_label(root, f), {})[f.name] = f.lines
+    for f in (f for files in study.values() for f in files):
+        runs.setdefault(_label(root, f), {})[f.name] = f.lines
     return runs
 
 
@@ -142,13 +141,9 @@ def check_study_commits(root: str | Path, study: dict[str, list[StudyFile]]) -> 
 
 
 def sample_sizes(files: Sequence, per_file: int, per_kind: int = PER_KIND) -> list[int]:
-    """Episodes to rerun of each file: ``max(per_file, ceil(per_kind / k))``, ``k`` the files
-    of its kind (``module``) and ``perception``, and all of a file's lines when it has fewer.
-
-    Parameters
-    ----------
-    files : objects with ``module``, ``perception`` and ``lines``
-        (:class:`~t2nav.evaluation.runs.study.StudyFile`)
+    """Episodes to rerun of each of ``files`` (with ``module``, ``perception``, ``lines``):
+    ``max(per_file, ceil(per_kind / k))``, ``k`` the files of its module and perception, and
+    all of a file's lines when it has fewer.
 
     Raises
     ------
@@ -237,20 +232,30 @@ def study_rerunner(
     :func:`~t2nav.evaluation.runs.provenance.job_of_lines` from its lines (configuration,
     split, seed, recorded backends) and its resolved YAML (every agent and world value, a
     field added since at its earlier behaviour); the episodes are the lines' own of the
-    embedded split, rerun now.
+    embedded split (read once per split), rerun now.
 
     Introduced in notebook 06.
     """
     root = Path(root)
     by_label = {(_label(root, f), f.name): f for sub in study.values() for f in sub}
+    splits: dict[str, tuple] = {}  # split -> (episodes by key, distractors, data hashes)
+
+    def episodes_of(split: str) -> tuple:
+        if split not in splits:
+            dataset = datasets.load_dataset("embedded", split, episodes_root, scenes_dir)
+            splits[split] = (
+                {episode_key(e): e for e in dataset.episodes},
+                datasets.distractors_for("embedded", dataset, scenes_dir),
+                datasets.data_hashes_for("embedded", dataset, scenes_dir),
+            )
+        return splits[split]
 
     def rerun(label: str, name: str, lines: list, workers: int) -> list:
         f = by_label[(label, name)]
         dataset_name, split = str(lines[0]["split"]).split("/", 1)
         if dataset_name != "embedded":
             raise ValueError(f"reruns cover the embedded dataset only, not {dataset_name!r}")
-        dataset = datasets.load_dataset("embedded", split, episodes_root, scenes_dir)
-        by_key = {episode_key(e): e for e in dataset.episodes}
+        by_key, distractors, hashes = episodes_of(split)
         missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
         if missing:
             raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
@@ -264,8 +269,8 @@ def study_rerunner(
                 Path(tmp) / "r.jsonl",
                 workers=workers,
                 progress=False,
-                distractors=datasets.distractors_for("embedded", dataset, scenes_dir),
-                data_hashes=datasets.data_hashes_for("embedded", dataset, scenes_dir),
+                distractors=distractors,
+                data_hashes=hashes,
                 provenance=RunProvenance(None, None),
             )
 
