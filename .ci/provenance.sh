@@ -17,7 +17,8 @@
 # The check prints the count it reruns. Study reruns run in one process (STUDY_WORKERS=1):
 # each file's 2-4 episodes would otherwise pay two worker start-ups (about 9 s per file measured
 # on 2 busy cores, more than the second worker saves), while one process keeps its world across
-# files; at the shipped lines' mean of about 2 s per episode that is some 4 min.
+# files. At the shipped lines' 0.0125 s per step (about 2.6 s for a mean episode of ~210 steps;
+# unigoal's steps measured no slower than kit's) that is about 4-5 min on a quiet machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
