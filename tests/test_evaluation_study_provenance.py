@@ -3,7 +3,8 @@ YAML, the study tables, ``provenance list``; and the rerun sample's sizes and st
 
 The root is built once by running two ci episodes (oracle perception, 40 steps) of three
 files through the evaluation's runner; its lines record ``HEAD`` and a clean tree, as the
-shipped lines do, so the commit check passes without committing anything.
+shipped lines do, so the commit check passes without committing anything. Study roots shipped
+under ``data/results`` pass the cheap checks (commits, tables); their rerun is CI's.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from t2nav.core.paths import DATA_DIR
 from t2nav.evaluation.cli import provenance as cli_provenance
 from t2nav.evaluation.cli.provenance import check_study_root
 from t2nav.evaluation.reporting.study_tables import write_study_tables
@@ -37,6 +39,7 @@ from t2nav.evaluation.study.val import ORDER, val_plan
 
 HEAD = run_provenance().git_commit
 needs_git = pytest.mark.skipif(HEAD is None, reason="the kit is not a git checkout here")
+SHIPPED, _ = current_studies(DATA_DIR / "results")
 
 #: (sub-root, explorer, file name, configuration, overrides) of the tiny study.
 FILES = (
@@ -249,3 +252,10 @@ def test_the_plan_of_a_root_follows_the_sizes(built):
     # per_kind 2: each kind under oracle has one file here, so each reruns both its episodes
     plan = rerun_plan(built, study, per_file=1, per_kind=2)
     assert all(len(v) == 2 for d in plan.values() for v in d.values())
+
+
+@pytest.mark.skipif(not SHIPPED, reason=f"no study root shipped in {DATA_DIR / 'results'} yet")
+def test_shipped_study_roots_pass_the_cheap_checks():
+    # the cheap parts only (commits, tables): the rerun's one copy is .ci/provenance.sh
+    for study in SHIPPED:
+        assert check_study_root(study, rerun=False) == {"commits": [], "tables": [], "reruns": []}
