@@ -2,8 +2,8 @@
 
 :func:`file_problems` checks one result file line by line; :func:`current_runs` and
 :func:`current_studies` sort the run folders and study roots under a root into those of the
-readable result schema (4 or 5) and those left out with a reason (no result files, or lines wholly of
-another schema), and raise :class:`UnreadableRuns` for anything else that does not read
+readable result schema (4 or 5) and those left out with a reason (no result files, or lines
+wholly of another schema), and raise :class:`UnreadableRuns` for anything else that does not read
 (``t2nav provenance list``, :mod:`t2nav.evaluation.cli.provenance`).
 
 Introduced in notebook 06.
