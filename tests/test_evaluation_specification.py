@@ -264,3 +264,22 @@ def test_specification_curve_one_marker_per_row(study):
     assert len(stars) == 4  # the chosen rows
     with pytest.raises(ValueError, match="metric"):
         specification_curve(rows, metric="steps")
+
+
+def test_a_kit_rule_switched_off_is_its_own_row_not_a_second_baseline(study):
+    off = {**FILES["baseline"][0], "navigator.kit_hysteresis": False}
+    _write(study / "learned" / "kit", "baseline.no_hysteresis", off, [0, 1, 1, 0])
+    files = {f.name: f for f in load_study(study)}
+    row = files["baseline.no_hysteresis"]
+    assert (row.module, row.reading, row.rules_off) == (
+        "kit rule",
+        "hysteresis off",
+        ("kit_hysteresis",),
+    )
+    assert files["baseline"].module == "baseline"
+    rows = {r.file.name: r for r in specification_rows(study, None, n_resamples=10)}
+    assert "baseline.no_hysteresis" in rows  # paired against kit's baseline [1, 1, 1, 0]
+    # under unigoal the kit's switches do nothing, so the file stays a baseline
+    _write(study / "learned" / "unigoal", "baseline.no_hysteresis", off, [1, 0, 0, 1])
+    with pytest.raises(ValueError, match="learned/unigoal: needs exactly one baseline"):
+        specification_rows(study, None, n_resamples=10)

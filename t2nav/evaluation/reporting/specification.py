@@ -42,8 +42,13 @@ __all__ = [
 ]
 
 #: Order of the modules within a block, and their colours in the curve.
-MODULE_ORDER = ("TeRM", "TSLC", "both")
-MODULE_COLORS = {"TeRM": "tab:green", "TSLC": "tab:purple", "both": "tab:blue"}
+MODULE_ORDER = ("TeRM", "TSLC", "both", "kit rule")
+MODULE_COLORS = {
+    "TeRM": "tab:green",
+    "TSLC": "tab:purple",
+    "both": "tab:blue",
+    "kit rule": "tab:gray",
+}
 
 
 @dataclass(frozen=True)

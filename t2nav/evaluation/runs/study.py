@@ -43,6 +43,9 @@ MODULES = {
     (True, True): "both",
 }
 
+#: The kit explorer's anti-loop rules (``navigator.<rule>``), each a switch of its own row.
+KIT_RULES = ("kit_skip_reached", "kit_hysteresis", "kit_gain_evidence")
+
 #: The dotted fields that say which reading of each module a file runs.
 MODULE_FIELDS = {"TeRM": ("term.",), "TSLC": ("tslc.", "navigator.loop_response")}
 
@@ -101,8 +104,21 @@ class StudyFile:
 
     @property
     def module(self) -> str:
-        """``"baseline"``, ``"TeRM"``, ``"TSLC"`` or ``"both"``, from the YAML."""
-        return MODULES[(bool(self.agent.use_term), self.agent.loop_mode() != "off")]
+        """``"baseline"``, ``"TeRM"``, ``"TSLC"`` or ``"both"``, from the YAML; ``"kit rule"``
+        for a file without either module whose ``kit`` explorer has one of its anti-loop rules
+        switched off (:data:`KIT_RULES`)."""
+        module = MODULES[(bool(self.agent.use_term), self.agent.loop_mode() != "off")]
+        if module == "baseline" and self.rules_off:
+            return "kit rule"
+        return module
+
+    @property
+    def rules_off(self) -> tuple[str, ...]:
+        """The kit explorer's anti-loop rules this file switches off (none under unigoal)."""
+        nav = self.agent.navigator
+        if nav.explorer != "kit":
+            return ()
+        return tuple(r for r in KIT_RULES if getattr(nav, r) is False)
 
     @property
     def reading(self) -> str:
@@ -112,6 +128,8 @@ class StudyFile:
             parts.append(str(self.agent.term.reading))
         if self.module in ("TSLC", "both"):
             parts.append(str(self.agent.navigator.loop_response))
+        if self.module == "kit rule":
+            parts += [f"{r[4:]} off" for r in self.rules_off]
         return " + ".join(parts) or "–"
 
     @property

@@ -22,13 +22,14 @@ import json
 from pathlib import Path
 
 from t2nav.evaluation.runs.gitinfo import is_ancestor, run_provenance
+from t2nav.evaluation.runs.study import KIT_RULES
 from t2nav.evaluation.study import protocol as P
 from t2nav.evaluation.study.stage2 import headline_overrides
 
 __all__ = ["KIT_SWITCHES", "check_records", "ordered", "val_plan"]
 
 #: The kit explorer's anti-loop rules, each switched off in its own spec row.
-KIT_SWITCHES = ("kit_skip_reached", "kit_hysteresis", "kit_gain_evidence")
+KIT_SWITCHES = KIT_RULES
 
 #: Today's readings: TeRM's frame_mean at its defaults, TSLC's cumulative blacklist.
 TODAY = {
