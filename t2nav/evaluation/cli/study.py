@@ -57,6 +57,7 @@ def _parser() -> argparse.ArgumentParser:
     s2.add_argument("--out", required=True, help="the stage-2 record (JSON)")
     s2.add_argument("--workers", type=int, default=2)
     s2.add_argument("--perceptions", default=None, help="comma-separated (default both)")
+    s2.add_argument("--max-steps", type=int, default=None, help="override the budget (smoke)")
     s2.add_argument("--no-progress", action="store_true")
     v = sub.add_parser("val", help="the one val run of the pre-registered set")
     v.add_argument("--stage1", required=True)
@@ -65,6 +66,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--workers", type=int, default=2)
     v.add_argument("--split", default="val", help="val; ci for a smoke run of the plan")
     v.add_argument("--limit", type=int, default=None, help="first N episodes (smoke runs only)")
+    v.add_argument("--max-steps", type=int, default=None, help="override the budget (smoke)")
     v.add_argument("--list", action="store_true", help="print the plan and stop")
     v.add_argument("--no-progress", action="store_true")
     return ap
@@ -76,8 +78,9 @@ def _val(args) -> int:
         plan = ordered(val_plan(s1, s2))
     except ValueError as err:
         raise SystemExit(f"t2nav study val: {err}") from err
-    if args.split == "val" and args.limit is not None:
-        raise SystemExit("t2nav study val: --limit is for smoke runs; val runs every episode")
+    if args.split == "val" and (args.limit is not None or args.max_steps is not None):
+        raise SystemExit("t2nav study val: --limit and --max-steps are for smoke runs")
+    world = {} if args.max_steps is None else {"max_steps": int(args.max_steps)}
     out = Path(args.out)
     dataset = datasets.load_dataset("embedded", args.split, None)
     eps = dataset.episodes[: args.limit] if args.limit else dataset.episodes
@@ -90,7 +93,13 @@ def _val(args) -> int:
             print(path, r["config"], r["overrides"])
             continue
         job = build_job(
-            r["config"], "embedded", args.split, 0, {}, r["overrides"], perception=r["perception"]
+            r["config"],
+            "embedded",
+            args.split,
+            0,
+            world,
+            r["overrides"],
+            perception=r["perception"],
         )
         t0 = time.time()
         lines = evaluate(
@@ -262,6 +271,7 @@ def main(argv: list[str] | None = None) -> int:
                 args.workers,
                 perceptions,
                 progress=not args.no_progress,
+                max_steps=args.max_steps,
             )
         except ValueError as err:
             raise SystemExit(f"t2nav study stage2: {err}") from err

@@ -55,8 +55,10 @@ def run_stage2(
     workers: int = 2,
     perceptions=None,
     progress: bool = False,
+    max_steps: int | None = None,
 ) -> dict:
-    """Run stage 2 and write its record to ``out`` (see the module docstring).
+    """Run stage 2 and write its record to ``out`` (see the module docstring); ``max_steps``
+    overrides the world's budget (smoke runs; the record says so).
 
     Introduced in notebook 08.
     """
@@ -90,11 +92,15 @@ def run_stage2(
         "runs": {},
         "chosen": {},
     }
+    world = {} if max_steps is None else {"max_steps": int(max_steps)}
+    record["max_steps"] = max_steps
     t0 = time.time()
     for perception in perceptions or P.STAGE2["perceptions"]:
         for config in P.STAGE2["configs"]:
             over = {**headline[config], **P.STAGE2["fixed"], "navigator.verify_score": float("inf")}
-            job = build_job(config, "embedded", stage1["split"], 0, {}, over, perception=perception)
+            job = build_job(
+                config, "embedded", stage1["split"], 0, world, over, perception=perception
+            )
             lines = evaluate(
                 replace(job, line_fn=threshold_line),
                 eps,
