@@ -79,7 +79,13 @@ SUB_ROOTS = ("spec", "headline")
 PER_KIND = 8
 
 #: The paper configuration each module's file stands for in :func:`strata`.
-ROLE = {"baseline": "baseline", "TeRM": "term", "TSLC": "tslc", "both": "full"}
+ROLE = {
+    "baseline": "baseline",
+    "TeRM": "term",
+    "TSLC": "tslc",
+    "both": "full",
+    "kit rule": "kit_rule",
+}
 
 
 def is_study_root(path: str | Path) -> bool:
