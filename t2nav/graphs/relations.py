@@ -17,7 +17,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from skimage.draw import line as draw_line
 
 from t2nav.core.frames import wrap_angle
 
@@ -44,18 +43,12 @@ def viewer_relation(view_pose, p_a, p_b) -> str:
 def line_of_sight(occ, xy_a, xy_b, skip_m: float = 0.4) -> bool:
     """No obstacle cell on the segment a-b farther than ``skip_m`` from either end.
 
+    The cells are the map's :meth:`~t2nav.mapping.occupancy.OccupancyMap.segment_cells`.
+
     Introduced in notebook 05.
     """
-    ra, ca = occ.to_cell(xy_a)
-    rb, cb = occ.to_cell(xy_b)
-    rr, cc = draw_line(ra, ca, rb, cb)
-    if len(rr) == 0:
-        return True
-    xy = occ.to_xy(np.stack([rr, cc], axis=1))
-    da = np.hypot(*(xy - np.asarray(xy_a)[:2]).T)
-    db = np.hypot(*(xy - np.asarray(xy_b)[:2]).T)
-    keep = (da > skip_m) & (db > skip_m)
-    return not bool(occ.obstacle[rr[keep], cc[keep]].any())
+    rr, cc = occ.segment_cells(xy_a, xy_b, skip_m)
+    return not bool(occ.obstacle[rr, cc].any())
 
 
 def relation_holds(

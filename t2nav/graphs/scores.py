@@ -91,16 +91,45 @@ def context_agreement(
 
     Introduced in notebook 05.
     """
-    ctx = goal_graph.context
-    if not ctx:
+    if not goal_graph.context:
         return (0.5, [], False) if return_contradiction else (0.5, [])
-    neigh = [
-        n
-        for n in sg.nodes.values()
-        if n.node_id != node.node_id
-        and np.linalg.norm(n.position[:2] - node.position[:2]) <= radius_m
-        and (occ is None or line_of_sight(occ, n.position[:2], node.position[:2]))
-    ]
+    nodes = list(sg.nodes.values())
+    res = _context(goal_graph, nodes, _plane(nodes), node, occ, view_pose, radius_m)
+    return res if return_contradiction else res[:2]
+
+
+def _plane(nodes) -> np.ndarray:
+    """(n, 2) float: the (x, y) metres of ``nodes``."""
+    return np.array([n.position[:2] for n in nodes], dtype=np.float64).reshape(-1, 2)
+
+
+def _neighbours(nodes, xy: np.ndarray, node, occ, radius_m: float) -> list:
+    """The nodes other than ``node`` within ``radius_m`` horizontally and in line of sight.
+
+    The test is ``np.linalg.norm(dxy) <= radius_m``, as written; ``xy`` (n, 2), the nodes'
+    (x, y), only spares it for nodes whose squared distance exceeds the radius by a relative
+    1e-6, far beyond the few units in the last place by which the two computations of the
+    same distance can differ, so the same nodes pass.
+    """
+    d = xy - node.position[:2]
+    d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+    out = []
+    for i in np.flatnonzero(d2 <= (radius_m * (1.0 + 1e-6)) ** 2):
+        n = nodes[int(i)]
+        if (
+            n.node_id != node.node_id
+            and np.linalg.norm(n.position[:2] - node.position[:2]) <= radius_m
+            and (occ is None or line_of_sight(occ, n.position[:2], node.position[:2]))
+        ):
+            out.append(n)
+    return out
+
+
+def _context(goal_graph, nodes, xy, node, occ, view_pose, radius_m: float):
+    """:func:`context_agreement` (score, matched, contradicted) of ``node`` among ``nodes``
+    (the scene graph's, in its order) with (x, y) ``xy`` (n, 2)."""
+    ctx = goal_graph.context
+    neigh = _neighbours(nodes, xy, node, occ, radius_m)
     earned, used, contradicted = 0.0, [], False
     for g in ctx:
         same = [n for n in neigh if n.label == g.label and n.node_id not in used]
@@ -121,8 +150,7 @@ def context_agreement(
             contradicted = True
         earned += best_gain
         used.append(best_n.node_id)
-    score = earned / len(ctx)
-    return (score, used, contradicted) if return_contradiction else (score, used)
+    return earned / len(ctx), used, contradicted
 
 
 def candidate_scores(
@@ -148,6 +176,8 @@ def candidate_scores(
     out = {}
     if goal_graph.label is None:
         return out
+    nodes = list(sg.nodes.values())
+    xy = _plane(nodes) if goal_graph.context else None
     for node in sg.of_label(goal_graph.label):
         if node.node_id in rejected:
             continue
@@ -162,8 +192,12 @@ def candidate_scores(
             cfg.colour_lo,
             cfg.colour_hi,
         )
-        radius_m = cfg.context_radius_m
-        c, used, bad = context_agreement(goal_graph, sg, node, occ, view_pose, radius_m, True)
+        if goal_graph.context:
+            c, used, bad = _context(
+                goal_graph, nodes, xy, node, occ, view_pose, cfg.context_radius_m
+            )
+        else:
+            c, used, bad = 0.5, [], False
         score = cfg.w_feature * f + (1.0 - cfg.w_feature) * c
         if cfg.reid != "off" and node.reid is not None:
             r = ramp(float(node.reid), cfg.reid_lo, cfg.reid_hi)

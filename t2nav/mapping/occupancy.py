@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from skimage.draw import line as draw_line
 
 from t2nav.core.frames import camera_points, to_episode_frame
 from t2nav.mapping.config import MapConfig
@@ -40,6 +41,8 @@ __all__ = ["OBSTACLE_HEADROOM_M", "OccupancyMap"]
 
 #: Obstacle points reach this far above the agent's height (metres): what the agent could hit.
 OBSTACLE_HEADROOM_M = 0.3
+#: Segments whose cells :meth:`OccupancyMap.segment_cells` keeps (cleared when full).
+SEGMENT_CACHE_SIZE = 4096
 
 
 class OccupancyMap:
@@ -100,6 +103,7 @@ class OccupancyMap:
         self.obstacle = np.zeros((self.n, self.n), dtype=bool)
         self.explored = np.zeros((self.n, self.n), dtype=bool)
         self.free_seen = np.zeros((self.n, self.n), dtype=bool)
+        self._segments: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
 
     @classmethod
     def for_world(cls, world_config: WorldConfig, config: MapConfig | None = None) -> OccupancyMap:
@@ -137,6 +141,37 @@ class OccupancyMap:
         rc = np.asarray(rc, dtype=np.float64)
         c = self.n // 2
         return (rc[..., ::-1] - c + 0.5) * self.cell_m
+
+    def segment_cells(self, xy_a, xy_b, skip_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, cols) int arrays of the cells on the segment a-b (scikit-image's ``line``
+        between the two cells) whose centres lie farther than ``skip_m`` metres from both
+        ends; ``xy_a``, ``xy_b`` are episode (x, y) metres.
+
+        The cells depend on the grid only, not on what is mapped, so they are kept per
+        segment (the scene graph asks for the same pairs of object positions step after
+        step); the arrays returned are read-only.
+
+        Introduced in notebook 05.
+        """
+        ax, ay, bx, by = float(xy_a[0]), float(xy_a[1]), float(xy_b[0]), float(xy_b[1])
+        key = (ax, ay, bx, by, float(skip_m))
+        hit = self._segments.get(key)
+        if hit is not None:
+            return hit
+        ra, ca = self.to_cell((ax, ay))
+        rb, cb = self.to_cell((bx, by))
+        rr, cc = draw_line(ra, ca, rb, cb)
+        xy = self.to_xy(np.stack([rr, cc], axis=1))
+        da = np.hypot(*(xy - np.array([ax, ay])).T)
+        db = np.hypot(*(xy - np.array([bx, by])).T)
+        keep = (da > skip_m) & (db > skip_m)
+        hit = (rr[keep], cc[keep])
+        for a in hit:
+            a.flags.writeable = False
+        if len(self._segments) >= SEGMENT_CACHE_SIZE:
+            self._segments.clear()
+        self._segments[key] = hit
+        return hit
 
     # ---------------------------------------------------------------- derived masks
     @property
