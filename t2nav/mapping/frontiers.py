@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-__all__ = ["Blacklist", "Frontier", "find_frontiers", "score_frontiers"]
+__all__ = ["Blacklist", "Frontier", "find_frontiers", "near4", "score_frontiers"]
 
 _FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 
@@ -95,8 +95,11 @@ class Blacklist:
         return len(self.regions)
 
 
-def _near(a: np.ndarray) -> np.ndarray:
-    """(h, w) bool: ``a`` or a 4-neighbour of it (the dilation by :data:`_FOUR`, zero border)."""
+def near4(a: np.ndarray) -> np.ndarray:
+    """(h, w) bool: ``a`` or a 4-neighbour of it (the dilation by :data:`_FOUR`, zero border).
+
+    Introduced in notebook 05.
+    """
     out = a.copy()
     out[1:] |= a[:-1]
     out[:-1] |= a[1:]
@@ -126,7 +129,7 @@ def find_frontiers(occ, window=None, *, min_size: int) -> list[Frontier]:
     rs, cs = window if window is not None else occ.bbox(2)
     free = occ.free_seen[rs, cs] & ~occ.obstacle[rs, cs]
     unknown = ~occ.explored[rs, cs]
-    front = free & _near(unknown)
+    front = free & near4(unknown)
     labels, n = ndimage.label(front, structure=np.ones((3, 3), dtype=bool))
     out: list[Frontier] = []
     if n == 0:

@@ -40,7 +40,9 @@ import numpy as np
 from scipy import ndimage
 from skimage.graph import MCP_Geometric
 
+from t2nav.mapping.frontiers import near4
 from t2nav.navigation.config import NavigatorConfig
+from t2nav.navigation.dilation import ObstacleDilation
 from t2nav.navigation.distance_field import DistanceField, disk
 from t2nav.navigation.loop_memory import BLACKLIST_COST_M, LoopMemory, field_at
 from t2nav.navigation.planner import Planner
@@ -48,7 +50,6 @@ from t2nav.navigation.planner import Planner
 __all__ = ["UniGoalExplorer", "frontier_cells", "goal_bonus", "unigoal_explorer", "unigoal_scores"]
 
 _NEVER = -(10**9)
-_FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 #: UniGoal's score per metre of path.
 UNIGOAL_PER_M = 1.0
 
@@ -79,20 +80,30 @@ def goal_bonus(d_goal: np.ndarray, min_dist_m: float = 3.0, max_dist_m: float = 
     return np.minimum(b, 1.0)
 
 
-def frontier_cells(occ, dilate_cells: int = 4) -> np.ndarray:
+def frontier_cells(occ, dilate_cells: int = 4, dilation: ObstacleDilation | None = None):
     """UniGoal's frontier cells of an occupancy map: (n, 2) episode (x, y) metres.
 
     Free cells with an unknown 4-neighbour, outside the obstacles dilated by a disc of
-    ``dilate_cells`` cells; raster order of the map.
+    ``dilate_cells`` cells; raster order of the map. ``dilation`` (optional) is an
+    :class:`~t2nav.navigation.dilation.ObstacleDilation` by that one disc, kept between
+    calls (the same cells, dilated only where the map changed).
 
     Introduced in notebook 05.
     """
-    rs, cs = occ.bbox(dilate_cells + 2)
-    free = occ.free[rs, cs]
-    near_unknown = ndimage.binary_dilation(~occ.explored[rs, cs], structure=_FOUR)
+    k = int(dilate_cells)
+    if dilation is not None and (
+        len(dilation.structures) != 1 or not np.array_equal(dilation.structures[0], disk(k))
+    ):
+        raise ValueError(f"frontier_cells: dilation must hold the one disc of {k} cells")
+    rs, cs = occ.bbox(k + 2)
     obs = occ.obstacle[rs, cs]
-    if dilate_cells > 0 and obs.any():
-        obs = ndimage.binary_dilation(obs, structure=disk(int(dilate_cells)))
+    free = occ.free_seen[rs, cs] & ~obs
+    near_unknown = near4(~occ.explored[rs, cs])
+    if k > 0 and obs.any():
+        if dilation is not None:
+            obs = dilation.window(occ, rs, cs)[0]
+        else:
+            obs = ndimage.binary_dilation(obs, structure=disk(k))
     rr, cc = np.nonzero(free & near_unknown & ~obs)
     rc = np.stack([rr + rs.start, cc + cs.start], axis=1)
     return occ.to_xy(rc).reshape(-1, 2) if len(rc) else np.zeros((0, 2))
@@ -152,6 +163,8 @@ class UniGoalExplorer:
         self.planner = planner
         self.min_dist_m, self.max_dist_m = float(min_dist_m), float(max_dist_m)
         self.dilate_cells = int(dilate_cells)
+        k = self.dilate_cells
+        self._dilation = ObstacleDilation((disk(k),)) if k > 0 else None
         self.replan_steps, self.reached_m = int(replan_steps), float(reached_m)
         self.xy: np.ndarray | None = None
         self.selected_step = _NEVER
@@ -199,7 +212,7 @@ class UniGoalExplorer:
         if not self.due(xy, step):
             return False
         self.selected_step = step
-        cells = frontier_cells(occ, self.dilate_cells)
+        cells = frontier_cells(occ, self.dilate_cells, self._dilation)
         if self._excluded is not None and len(cells):
             cells = cells[np.hypot(*(cells - self._excluded).T) >= self.reached_m]
         self._excluded = None
