@@ -183,3 +183,26 @@ def test_support_contradiction_halves_the_score():
     assert bad2 and s2 == pytest.approx(0.4 + 0.6 * 0.5)
     m = match(gg, sg)
     assert m.best == 0 and m.scores[2] < 0.5 * m.scores[0] + 1e-9
+
+
+def test_context_neighbours_at_the_radius_by_hand():
+    # radius 2.5 m (MatchingConfig.context_radius_m): a table exactly 2.5 m east of the chair
+    # counts, one 2.5 * (1 + 1e-7) m away does not (inside the pre-filter's 1e-6 margin, so
+    # decided by the exact test), one 2.6 m away does not (left out by the pre-filter)
+    gg = hand_goal(np.array([1.0, 0.0]))
+    for dx, found in ((2.5, True), (2.5 * (1 + 1e-7), False), (2.6, False)):
+        sg = SceneGraph()
+        add(sg, 0, "chair", (1.0, 0.0))
+        add(sg, 1, "table", (1.0 + dx, 0.0))
+        s, used = context_agreement(gg, sg, sg.nodes[0], view_pose=np.zeros(3))
+        assert (used == [1]) is found
+        # found: 0.4 + 0.6 * (left_of false, near false) = 0.4; else nothing earned
+        assert s == pytest.approx(0.4 if found else 0.0)
+    # the same numbers through the matcher, which shares the nodes' positions between
+    # candidates: two chairs, the table 2.5 m from the first and 3.5 m from the second
+    sg = SceneGraph()
+    add(sg, 0, "chair", (1.0, 0.0), feature=np.array([1.0, 0.0]))
+    add(sg, 1, "table", (3.5, 0.0))
+    add(sg, 2, "chair", (0.0, 0.0), feature=np.array([1.0, 0.0]))
+    m = match(gg, sg, view_pose=np.zeros(3))
+    assert m.ctx == {0: pytest.approx(0.4), 2: pytest.approx(0.0)}

@@ -106,3 +106,16 @@ def test_bad_arguments_raise():
     occ = OccupancyMap(size_m=6.0)
     with pytest.raises(ValueError, match="depth"):
         occ.update(np.zeros(5), np.zeros(3), np.eye(3))
+
+
+def test_segment_cells_by_hand_and_kept():
+    occ = OccupancyMap(size_m=10.0)  # 200 cells of 5 cm, the origin at the corner of 100, 100
+    a, b = np.array([0.025, 0.025]), np.array([0.525, 0.025])  # centres of (100, 100), (100, 110)
+    rr, cc = occ.segment_cells(a, b, 0.12)
+    # centres 0.05 k from a (k = 0..10): farther than 0.12 m from both ends is k = 3..7
+    assert rr.tolist() == [100] * 5 and cc.tolist() == [103, 104, 105, 106, 107]
+    again = occ.segment_cells(a.copy(), b.copy(), 0.12)
+    assert again[0] is rr and again[1] is cc and not rr.flags.writeable
+    # skip 0: every cell but the two end cells themselves (distance 0, not above 0)
+    assert occ.segment_cells(a, b, 0.0)[1].tolist() == list(range(101, 110))
+    assert occ.segment_cells(a, b, 0.3)[1].tolist() == []  # nothing 0.3 m from both ends

@@ -10,6 +10,8 @@ from fakes import corridor, room_with_two_openings
 from t2nav.core.registry import lookup
 from t2nav.mapping.frontiers import Blacklist
 from t2nav.navigation.config import NavigatorConfig
+from t2nav.navigation.dilation import ObstacleDilation
+from t2nav.navigation.distance_field import disk
 from t2nav.navigation.exploration import FrontierExplorer
 from t2nav.navigation.planner import Planner
 from t2nav.navigation.unigoal import (
@@ -56,6 +58,26 @@ def test_unigoal_frontier_cells_are_the_two_ends_away_from_the_walls():
     assert np.abs(cells[:, 1]).max() < 0.4
     wide = frontier_cells(corridor(4.0, 6.0), dilate_cells=0)
     assert np.abs(wide[:, 1]).max() > 0.5
+
+
+def test_unigoal_frontier_cells_with_a_kept_dilation_are_the_same():
+    # the corridor grows and gains obstacles; the kept dilation gives the cells of a fresh one
+    occ = corridor(4.0, 6.0)
+    kept = ObstacleDilation((disk(4),))
+    for step in range(4):
+        r, c = occ.to_cell((-3.8, 0.2 * step - 0.3))
+        occ.obstacle[r, c] = occ.explored[r, c] = True  # a post by the west frontier
+        r1, c1 = occ.to_cell((6.0 + 0.5 * step, 0.6))
+        occ.explored[r1 - 24 : r1 + 1, c1 - 10 : c1 + 1] = True  # the east end grows
+        occ.free_seen[r1 - 23 : r1, c1 - 10 : c1 + 1] = True
+        cells = frontier_cells(occ, 4, kept)
+        np.testing.assert_array_equal(cells, frontier_cells(occ, 4))
+        # the west column keeps the 14 rows 5+ cells from both walls (rows 293-306), less
+        # one per post: a post 4 columns east reaches only its own row (4^2 <= 4^2 + 0.5,
+        # 4^2 + 1 is not)
+        assert np.sum(cells[:, 0] < -3.9) == 13 - step
+    with pytest.raises(ValueError, match="disc of 3 cells"):
+        frontier_cells(occ, 3, kept)
 
 
 def test_unigoal_takes_the_nearest_frontier_at_least_3_m_away():

@@ -60,6 +60,14 @@ def test_mutual_matches_by_hand():
     # a0 <-> b1 and a1 <-> b0 are mutual; a2's best is b0, whose best is a1
     assert mutual_matches(a, b).tolist() == [[0, 1], [1, 0]]
     assert mutual_matches(a, b, min_cos=1.01).shape == (0, 2)
+    # ties go to the lower index both ways: a1 = a2 both pick b0 (b0 = b2, the first wins),
+    # and b0's best row is a1, the first of the two; a0 <-> b1 as before
+    a = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    b = np.array([[0.0, 1.0], [1.0, 0.0], [0.0, 1.0]])
+    assert mutual_matches(a, b).tolist() == [[0, 1], [1, 0]]
+    # the buffer of the similarity is reused across shapes and calls
+    assert mutual_matches(a[:1], b).tolist() == [[0, 1]]
+    assert mutual_matches(b, a).tolist() == [[0, 1], [1, 0]]
 
 
 @pytest.fixture(scope="module")

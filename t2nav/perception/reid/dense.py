@@ -14,6 +14,8 @@ Introduced in notebook 04.
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 
 from t2nav.perception.reid.config import ReidConfig
@@ -21,21 +23,43 @@ from t2nav.perception.reid.maps import Lite0Maps, lite0_maps
 
 __all__ = ["dense_inliers", "dense_maps", "dense_score", "mutual_matches"]
 
+#: The similarity matrix's buffer, one per thread (2,700 x 2,700 float32 cells: 29 MB).
+_BUFFER = threading.local()
+
 
 def mutual_matches(
     a: np.ndarray, b: np.ndarray, min_cos: float = ReidConfig.dense_min_cos
 ) -> np.ndarray:
     """(k, 2) index pairs (row of ``a``, row of ``b``) that are mutual nearest neighbours.
 
-    ``a`` (n, C), ``b`` (m, C): L2-normalised rows. Introduced in notebook 04.
+    ``a`` (n, C), ``b`` (m, C): L2-normalised rows. Ties go to the lower index (numpy's
+    ``argmax``). The similarity matrix is written into a buffer kept between calls, and the
+    best row of ``a`` is looked up only for the columns that some row picked (the ``argmax``
+    over the other axis of the whole matrix reads it column by column, the slow way): the
+    same pairs as the whole-matrix ``argmax`` in both directions.
+
+    Introduced in notebook 04.
     """
     if len(a) == 0 or len(b) == 0:
         return np.zeros((0, 2), dtype=int)
-    sim = a @ b.T
-    ab, ba = sim.argmax(1), sim.argmax(0)
-    i = np.flatnonzero(ba[ab] == np.arange(len(a)))
+    sim = _similarity(a, b)
+    ab = sim.argmax(1)
+    cols, inv = np.unique(ab, return_inverse=True)
+    back = sim.T[cols].argmax(1)  # for each picked column, its best row (first of ties)
+    i = np.flatnonzero(back[inv.reshape(-1)] == np.arange(len(a)))
     keep = sim[i, ab[i]] >= min_cos
     return np.stack([i[keep], ab[i][keep]], axis=1)
+
+
+def _similarity(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b.T`` (n, m), computed into this thread's buffer (valid until its next call)."""
+    a, b = np.asarray(a), np.asarray(b)
+    dtype = np.result_type(a, b)
+    shape = (len(a), len(b))
+    buf = getattr(_BUFFER, "sim", None)
+    if buf is None or buf.shape != shape or buf.dtype != dtype:
+        buf = _BUFFER.sim = np.empty(shape, dtype=dtype)
+    return np.matmul(a, b.T, out=buf)
 
 
 def dense_inliers(
