@@ -57,7 +57,9 @@ PROBES = {
     ],
     "tslc": [("t2nav.topology.detector", "LoopDetector.update")],
     "reid": [("t2nav.perception.reid.scorer", "ReidScorer.score")],
-    "goal_graph": [  # once per episode: the goal image's graph and re-identification maps
+    # once per episode: the goal image's graph (since issue 26's second pass the goal's
+    # re-identification maps are computed at the episode's first verification, in "reid")
+    "goal_graph": [
         ("t2nav.agent.agent", "build_goal_graph"),
         ("t2nav.perception.reid.scorer", "ReidScorer.set_goal"),
     ],

@@ -96,3 +96,27 @@ def test_default_agent_scores_its_verification_views_with_dense_lite0():
     for c in checks:  # every judged node has its view's inlier count
         r = ag.sg.nodes[c.node].reid
         assert r is not None and r >= 0 and float(r).is_integer()
+
+
+def test_goal_side_is_computed_at_the_first_score_only(monkeypatch):
+    import t2nav.perception.reid.scorer as scorer
+
+    passes = []
+
+    def maps(rgb, cfg):
+        passes.append(int(rgb[0, 0, 0]))
+        return passes[-1]
+
+    monkeypatch.setattr(scorer, "dense_maps", maps)
+    monkeypatch.setattr(scorer, "dense_inliers", lambda g, v, c, r: (0, 7))
+    reid = ReidScorer("dense")
+    goal = np.full((12, 16, 3), 5, np.uint8)
+    reid.set_goal(goal)
+    goal[:] = 9  # the scorer keeps its own copy of the goal image
+    assert passes == []  # an episode that never verifies never runs the goal's pass
+    assert reid.score(np.full((12, 16, 3), 1, np.uint8)) == 7.0
+    assert reid.score(np.full((12, 16, 3), 2, np.uint8)) == 7.0
+    assert passes == [5, 1, 2]  # the goal once, then each view
+    reid.set_goal(np.full((12, 16, 3), 3, np.uint8))  # a new episode: a new goal side
+    reid.score(np.full((12, 16, 3), 4, np.uint8))
+    assert passes == [5, 1, 2, 3, 4]

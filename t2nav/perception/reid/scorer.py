@@ -1,5 +1,6 @@
-"""The agent's re-identification scorer: the goal image's side computed once per episode,
-the view's side at each verification.
+"""The agent's re-identification scorer: the goal image's side computed once per episode (at
+its first verification: an episode that never verifies never pays for it), the view's side at
+each verification.
 
 ``name`` picks the candidate (:data:`REID_SCORES`): ``"off"`` (no score), ``"place"`` (the
 whole-image Lite0 cosine, :mod:`~t2nav.perception.reid.place`), ``"dense"`` (Lite0 mutual
@@ -56,26 +57,35 @@ class ReidScorer:
         self.name = name
         self.config = config if config is not None else ReidConfig()
         self._goal = None
+        self._goal_rgb = None
 
     def set_goal(self, goal_rgb) -> None:
-        """Compute the goal image's side (its Lite0 maps; the image itself for keypoints)."""
-        if self.name == "place":
-            self._goal = place_maps(goal_rgb, self.config)
-        elif self.name == "dense":
-            self._goal = dense_maps(goal_rgb, self.config)
-        elif self.name != "off":
-            self._goal = np.asarray(goal_rgb)
+        """Take the goal image; its side (the Lite0 maps; the image itself for keypoints) is
+        computed at the first :meth:`score`."""
+        self._goal = None
+        self._goal_rgb = None if self.name == "off" else np.array(goal_rgb)
+
+    def _goal_side(self):
+        if self._goal is None and self._goal_rgb is not None:
+            if self.name == "place":
+                self._goal = place_maps(self._goal_rgb, self.config)
+            elif self.name == "dense":
+                self._goal = dense_maps(self._goal_rgb, self.config)
+            else:
+                self._goal = self._goal_rgb
+        return self._goal
 
     def score(self, view_rgb) -> float | None:
         """The score of the view (H, W, 3) uint8 against the goal; None when ``"off"``."""
         if self.name == "off":
             return None
-        if self._goal is None:
+        goal = self._goal_side()
+        if goal is None:
             raise ValueError("ReidScorer.score: no goal image (call set_goal first)")
         if self.name in ("sift", "orb"):
-            return local_score(self._goal, view_rgb, self.name)
+            return local_score(goal, view_rgb, self.name)
         if self.name == "place":
-            return place_cosine(self._goal, place_maps(view_rgb, self.config))
+            return place_cosine(goal, place_maps(view_rgb, self.config))
         cfg = self.config
         view = dense_maps(view_rgb, cfg)
-        return float(dense_inliers(self._goal, view, cfg.dense_min_cos, cfg.dense_ransac_cells)[1])
+        return float(dense_inliers(goal, view, cfg.dense_min_cos, cfg.dense_ransac_cells)[1])
