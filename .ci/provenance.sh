@@ -42,8 +42,14 @@ for run in $RUNS; do
   "$PY" -m t2nav.evaluation.cli.provenance check --results "$run" --per-config 8 \
     --workers "$WORKERS"
 done
+# The study's tables must have been written with the shipped train selection (its stage 1).
+SELECTION=data/calibration/study_stage1.json
 for study in $STUDIES; do
   echo "=== provenance check --study $study"
-  "$PY" -m t2nav.evaluation.cli.provenance check --study "$study" \
+  if [ ! -f "$SELECTION" ]; then
+    echo "=== provenance: FAILED: $study is shipped but $SELECTION (its train selection) is not"
+    exit 1
+  fi
+  "$PY" -m t2nav.evaluation.cli.provenance check --study "$study" --selection "$SELECTION" \
     --per-config "$STUDY_PER_FILE" --per-kind 8 --workers "$STUDY_WORKERS"
 done
