@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 from types import SimpleNamespace
 
 import pytest
@@ -39,6 +40,10 @@ def test_current_shipped_lines_are_read_not_rerun(tmp_path):
     assert not (tmp_path / "work").exists()
 
 
+@pytest.mark.skipif(
+    importlib.util.find_spec("torch") is None,
+    reason="an own ci run needs torch (the default crop encoder, Lite0)",
+)
 def test_lines_of_an_older_schema_fall_back_to_an_own_ci_run(tmp_path):
     shipped = tmp_path / "shipped"
     (shipped / "oracle").mkdir(parents=True)

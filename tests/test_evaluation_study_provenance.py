@@ -9,6 +9,7 @@ under ``data/results`` pass the cheap checks (commits, tables); their rerun is C
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import shutil
 from pathlib import Path
@@ -53,6 +54,8 @@ TERM = "spec/oracle/unigoal/term.view_evidence.jsonl"
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory) -> Path:
+    if importlib.util.find_spec("torch") is None:  # the Python 3.9 core suite has no torch
+        pytest.skip("running ci episodes needs torch (the default crop encoder, Lite0)")
     root = tmp_path_factory.mktemp("study") / "study_ci"
     ds = datasets.load_dataset("embedded", "ci", None)
     for sub, explorer, name, config, over in FILES:
