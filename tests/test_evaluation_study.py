@@ -253,3 +253,53 @@ def test_val_accepts_records_whose_runs_precede_head(tmp_path):
     s2.write_text(json.dumps({"split": "train", "commits": [parent], "stage1_sha256": sha}))
     a, b = check_records(s1, s2)
     assert a["commits"] == [parent] and b["stage1_sha256"] == sha
+
+
+def test_stage1_chooses_by_the_rule_and_wave_two_takes_the_winner(tmp_path, monkeypatch):
+    """``t2nav study stage1`` on ci with the runner replaced: SR set per candidate by hand."""
+    import json
+
+    from fakes import fake_line
+
+    from t2nav.evaluation.cli import study as cli
+
+    # successes out of the 2 ci episodes (1 per house): view_evidence's "strict" wins, and the
+    # second wave must run at its point; among TSLC, redirect wins.
+    wins = {
+        ("term", "frame_mean", 1.3862943611198906): 1,
+        ("term", "view_evidence", 2.772588722239781): 2,
+        ("term", "twin_aware", 2.772588722239781): 2,
+        ("tslc", "redirect", None): 2,
+    }
+    seen = []
+
+    def fake_evaluate(job, eps, path, **kw):
+        a = job.agent_config
+        key = (job.config, a.term.reading, a.term.lam) if a.use_term else (job.config, "", None)
+        if job.config == "tslc":
+            key = ("tslc", a.navigator.loop_response, None)
+        seen.append((job.config, a.term.reading, a.term.lam, a.navigator.explorer))
+        n = wins.get(key, 0)
+        return [
+            fake_line(episode_id=str(e.episode_id), scene_id=e.scene_id, success_1m=i < n,
+                      spl_1m=0.5 if i < n else 0.0, git_commit="c" * 40, tree_clean=True)
+            for i, e in enumerate(eps)
+        ]  # fmt: skip
+
+    monkeypatch.setattr(cli, "evaluate", fake_evaluate)
+    out = tmp_path / "s1.json"
+    args = ["stage1", "--split", "ci", "--per-house", "1", "--runs", str(tmp_path / "r")]
+    assert cli.main([*args, "--out", str(out), "--no-progress"]) == 0
+    rec = json.loads(out.read_text())
+    assert rec["episodes"] == 2 and rec["commits"] == ["c" * 40]
+    assert (
+        all(explorer == "unigoal" for *_, explorer in seen) and len(seen) == 18
+    )  # the reference and 17 candidates
+    ve = rec["groups"]["term.view_evidence"]
+    assert ve["candidates"][ve["winner"]]["name"] == "strict"
+    wave2 = [s for s in seen if s[1] in ("multiview_gate", "twin_aware")]
+    assert {lam for _, _, lam, _ in wave2} == {2.772588722239781}  # strict's lambda, inherited
+    assert rec["chosen"]["term"]["group"] in ("term.view_evidence", "term.twin_aware")
+    assert rec["chosen"]["term"]["sr"] == 1.0 and rec["chosen"]["term"]["spl"] == 0.5
+    assert rec["chosen"]["term"]["group"] == "term.view_evidence"  # listed first among ties
+    assert rec["chosen"]["tslc"]["group"] == "tslc.redirect"
