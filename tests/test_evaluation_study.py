@@ -303,3 +303,43 @@ def test_stage1_chooses_by_the_rule_and_wave_two_takes_the_winner(tmp_path, monk
     assert rec["chosen"]["term"]["sr"] == 1.0 and rec["chosen"]["term"]["spl"] == 0.5
     assert rec["chosen"]["term"]["group"] == "term.view_evidence"  # listed first among ties
     assert rec["chosen"]["tslc"]["group"] == "tslc.redirect"
+
+
+def test_val_writes_the_plan_layout_and_refuses_smoke_flags_on_val(tmp_path, monkeypatch):
+    import hashlib
+    import json
+    from pathlib import Path
+
+    from fakes import fake_line
+
+    from t2nav.evaluation.cli import study as cli
+
+    s1 = _stage1_record()
+    s1.update(split="ci", per_house=1, commits=[], tree_clean=True)
+    p1 = tmp_path / "s1.json"
+    p1.write_text(json.dumps(s1))
+    chosen = {f"{p}/{c}": 0.45 for p in ("learned", "oracle") for c in P.STAGE2["configs"]}
+    p2 = tmp_path / "s2.json"
+    sha = hashlib.sha256(p1.read_text().encode()).hexdigest()
+    p2.write_text(
+        json.dumps({"split": "ci", "commits": [], "stage1_sha256": sha, "chosen": chosen})
+    )
+    ran = []
+
+    def fake_evaluate(job, eps, path, **kw):
+        ran.append((Path(path), job.agent_config))
+        return [fake_line(episode_id=str(e.episode_id), scene_id=e.scene_id) for e in eps]
+
+    monkeypatch.setattr(cli, "evaluate", fake_evaluate)
+    base = ["val", "--stage1", str(p1), "--stage2", str(p2), "--out", str(tmp_path / "v")]
+    assert cli.main([*base, "--split", "ci", "--limit", "1", "--no-progress"]) == 0
+    rel = {str(p.relative_to(tmp_path / "v")): a for p, a in ran}
+    assert len(rel) == 39  # frame_mean's winner is today's point: 11 + 12 spec, 16 headline
+    kit = rel["spec/learned/kit/baseline.no_hysteresis.jsonl"].navigator
+    assert (kit.explorer, kit.kit_hysteresis, kit.kit_skip_reached) == ("kit", False, True)
+    head = rel["headline/oracle/kit/full.jsonl"]
+    assert head.navigator.verify_score == 0.45 and head.navigator.explorer == "kit"
+    assert head.term.reading == "twin_aware" and head.navigator.loop_response == "redirect"
+    assert rel["spec/learned/unigoal/term.frame_mean.jsonl"].navigator.verify_score is None
+    with pytest.raises(SystemExit, match="smoke runs"):
+        cli.main([*base, "--limit", "1"])
