@@ -164,11 +164,16 @@ def run_names(files: Sequence[StudyFile]) -> list[str]:
     return list(dict.fromkeys(f"{f.explorer}/{f.name}" for f in files))
 
 
+def chosen_values(selection: Mapping[str, Any]) -> str:
+    """The chosen values as ``"field = value, ..."``, sorted. Introduced in notebook 08."""
+    return ", ".join(f"{k} = {v}" for k, v in sorted(selection.items()))
+
+
 def selection_note(selection: Mapping[str, Any] | None) -> str:
     """What the chosen mark means, naming the chosen values. Introduced in notebook 08."""
     if selection is None:
         return "No train selection record given: no row is marked chosen."
-    said = ", ".join(f"{k} = {v}" for k, v in sorted(selection.items()))
+    said = chosen_values(selection)
     return (
         f"✓: the readings chosen on train ({said}); a row is marked when its file runs every"
         " chosen value of its modules."

@@ -32,6 +32,7 @@ from t2nav.evaluation.reporting.cited import TABLE2_PAPER, cited_readings, readi
 from t2nav.evaluation.reporting.provenance_caption import bootstrap_intervals, provenance_of
 from t2nav.evaluation.reporting.specification import (
     check_same_episodes,
+    chosen_values,
     run_names,
     specification_csv,
     specification_rows,
@@ -125,7 +126,7 @@ def chosen_note(selection: Mapping[str, Any] | None) -> str:
     """Which files fill the chosen rows, naming the chosen values. Introduced in notebook 08."""
     if selection is None:
         return "No train selection record given: the rows of the chosen readings are left out."
-    said = ", ".join(f"{k} = {v}" for k, v in sorted(selection.items()))
+    said = chosen_values(selection)
     return (
         f"+ TeRM, + TSLC and T²-Nav run the readings chosen on train ({said}): each row is the"
         " file of that module that runs every chosen value of its modules."

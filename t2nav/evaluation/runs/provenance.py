@@ -239,6 +239,56 @@ def job_of_lines(
     return dataclasses.replace(job, agent_config=agent, world_config=world)
 
 
+class SplitEpisodes:
+    """The embedded splits' episodes, distractor counts and data hashes, each split read once.
+
+    Introduced in notebook 06.
+    """
+
+    def __init__(self, episodes_root: str | None = None, scenes_dir: str | None = None) -> None:
+        self.episodes_root, self.scenes_dir = episodes_root, scenes_dir
+        self._splits: dict[str, tuple] = {}
+
+    def of(self, lines: list) -> tuple[str, dict, dict, dict]:
+        """``(split, episodes by key, distractors, data hashes)`` of the lines' split.
+
+        Raises
+        ------
+        ValueError
+            Lines of another dataset, or episodes no longer in the split.
+        """
+        label, split = str(lines[0]["split"]).split("/", 1)
+        if label != "embedded":
+            raise ValueError(f"reruns cover the embedded dataset only, not {label!r}")
+        if split not in self._splits:
+            dataset = datasets.load_dataset("embedded", split, self.episodes_root, self.scenes_dir)
+            self._splits[split] = (
+                {episode_key(e): e for e in dataset.episodes},
+                datasets.distractors_for("embedded", dataset, self.scenes_dir),
+                datasets.data_hashes_for("embedded", dataset, self.scenes_dir),
+            )
+        by_key, distractors, hashes = self._splits[split]
+        missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
+        if missing:
+            raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
+        return split, by_key, distractors, hashes
+
+    def rerun(self, job, lines: list, workers: int) -> list:
+        """The lines' episodes rerun now by ``job``, into a temporary file."""
+        _, by_key, distractors, hashes = self.of(lines)
+        with tempfile.TemporaryDirectory() as tmp:
+            return evaluate(
+                job,
+                [by_key[line_key(ln)] for ln in lines],
+                Path(tmp) / "r.jsonl",
+                workers=workers,
+                progress=False,
+                distractors=distractors,
+                data_hashes=hashes,
+                provenance=RunProvenance(None, None),
+            )
+
+
 def embedded_rerunner(
     scenes_dir: str | None = None,
     episodes_root: str | None = None,
@@ -254,32 +304,16 @@ def embedded_rerunner(
 
     Introduced in notebook 06.
     """
+    splits = SplitEpisodes(episodes_root, scenes_dir)
 
     def rerun(perception: str, config: str, lines: list, workers: int) -> list:
-        label, split = str(lines[0]["split"]).split("/", 1)
-        if label != "embedded":
-            raise ValueError(f"reruns cover the embedded dataset only, not {label!r}")
-        dataset = datasets.load_dataset("embedded", split, episodes_root, scenes_dir)
-        by_key = {episode_key(e): e for e in dataset.episodes}
-        missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
-        if missing:
-            raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
+        split = splits.of(lines)[0]
         doc = None
         if run_dir is not None:
             path = config_path(Path(run_dir) / perception / f"{config}.jsonl")
             doc = read_resolved(path) if path.is_file() else None
         job = job_of_lines(lines, config, perception, split, episodes_root, scenes_dir, doc)
-        with tempfile.TemporaryDirectory() as tmp:
-            return evaluate(
-                job,
-                [by_key[line_key(ln)] for ln in lines],
-                Path(tmp) / "r.jsonl",
-                workers=workers,
-                progress=False,
-                distractors=datasets.distractors_for("embedded", dataset, scenes_dir),
-                data_hashes=datasets.data_hashes_for("embedded", dataset, scenes_dir),
-                provenance=RunProvenance(None, None),
-            )
+        return splits.rerun(job, lines, workers)
 
     return rerun
 

@@ -35,26 +35,22 @@ Introduced in notebook 06.
 from __future__ import annotations
 
 import math
-import tempfile
 import zlib
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from t2nav.evaluation.runs import datasets
-from t2nav.evaluation.runs.datasets import episode_key
-from t2nav.evaluation.runs.gitinfo import RunProvenance
 from t2nav.evaluation.runs.lines import line_key
 from t2nav.evaluation.runs.provenance import (
     Rerunner,
+    SplitEpisodes,
     check_commits,
     check_reruns,
     job_of_lines,
     strata,
 )
 from t2nav.evaluation.runs.resolved import config_path, read_resolved
-from t2nav.evaluation.runs.runner import evaluate
 from t2nav.evaluation.runs.study import StudyFile, load_study
 
 __all__ = [
@@ -244,41 +240,15 @@ def study_rerunner(
     """
     root = Path(root)
     by_label = {(_label(root, f), f.name): f for sub in study.values() for f in sub}
-    splits: dict[str, tuple] = {}  # split -> (episodes by key, distractors, data hashes)
-
-    def episodes_of(split: str) -> tuple:
-        if split not in splits:
-            dataset = datasets.load_dataset("embedded", split, episodes_root, scenes_dir)
-            splits[split] = (
-                {episode_key(e): e for e in dataset.episodes},
-                datasets.distractors_for("embedded", dataset, scenes_dir),
-                datasets.data_hashes_for("embedded", dataset, scenes_dir),
-            )
-        return splits[split]
+    splits = SplitEpisodes(episodes_root, scenes_dir)
 
     def rerun(label: str, name: str, lines: list, workers: int) -> list:
         f = by_label[(label, name)]
-        dataset_name, split = str(lines[0]["split"]).split("/", 1)
-        if dataset_name != "embedded":
-            raise ValueError(f"reruns cover the embedded dataset only, not {dataset_name!r}")
-        by_key, distractors, hashes = episodes_of(split)
-        missing = [line_key(ln) for ln in lines if line_key(ln) not in by_key]
-        if missing:
-            raise ValueError(f"episodes {missing[:3]} are not in the {split!r} split any more")
+        split = splits.of(lines)[0]
         doc = read_resolved(config_path(f.path))
         config = str(lines[0]["config"])
         job = job_of_lines(lines, config, f.perception, split, episodes_root, scenes_dir, doc)
-        with tempfile.TemporaryDirectory() as tmp:
-            return evaluate(
-                job,
-                [by_key[line_key(ln)] for ln in lines],
-                Path(tmp) / "r.jsonl",
-                workers=workers,
-                progress=False,
-                distractors=distractors,
-                data_hashes=hashes,
-                provenance=RunProvenance(None, None),
-            )
+        return splits.rerun(job, lines, workers)
 
     return rerun
 
